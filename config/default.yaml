@@ -97,15 +97,17 @@ vision:
     min_coverage: 0.5  # lateral RMS spread of a ball's points, as a fraction of a whole ball's r / sqrt(2)
     min_color_fill: 0.8  # fraction of a ball's blob pixels in its HSV range
     center: sphere_fit  # sphere_fit (true centre) or centroid (the report's)
+    range_noise_scale: 5.0  # covariance reported: range sigma = this * depth RMS / sqrt(points)
+    lateral_noise_px: 0.5  # covariance reported: pixels across the line of sight
     ransac_seed: 1  # seed of RANSAC sampling
 
 # central planner
 planner:
-  kind: seed  # planner: seed (the report's) or none (arm holds its ready pose)
+  kind: kalman  # kalman (filter + intercept), seed (the report's), oracle (true ball states, sim only) or none
   inner_radius: 0.1  # m, inner semicircle of the target zone
   outer_radius: 0.175  # m, outer semicircle of the target zone
 
-  # ball tracker (report II.B.2)
+  # ball tracker (report II.B.2); kalman uses its odds and first-sighting gate
   tracker:
     coordinate_history: 5  # samples in the coordinate history
     velocity_history: 5  # samples averaged into the velocity
@@ -117,6 +119,37 @@ planner:
     odds_max: 5.0  # upper bound of the odds
     odds_remove: -2.0  # a ball is removed below these odds
     odds_confirm: 1.0  # a ball is acted on from these odds
+
+  # kalman: extended Kalman filter per ball
+  filter:
+    decel_prior: 0.35  # m/s^2, prior mean of the rolling deceleration
+    decel_prior_sigma: 0.15  # m/s^2, prior standard deviation of it
+    accel_noise: 0.02  # m^2/s^3, white acceleration noise density
+    decel_noise: 0.01  # m^2/s^5, random walk density of the deceleration
+    fallback_sigma: 0.01  # m, detection sigma when it carries no covariance
+    gate_chi2: 13.8  # squared Mahalanobis gate of a detection (2 dof)
+    timestamps: exposure  # exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)
+    camera_latency: 0.04  # s, mid-exposure to arrival, for timestamps: arrival
+
+  # kalman and oracle: choosing where the paddle meets the ball
+  intercept:
+    sample_step: 0.01  # m between candidate points on a path
+    time_margin: 0.03  # s the paddle must be in place before the ball
+    reach_tolerance_deg: 1.5  # degrees, a joint within this has arrived
+    command_latency: 0.006  # s, plan to goals at the servos
+    goal_half_width: 0.175  # m, half width of the goal mouth
+    threat_margin: 0.03  # m beyond the goal a path still threatens
+    hold_time: 0.05  # s sooner a new point must be to replace the current one
+    horizon: 3.0  # s of predicted path considered
+    ball_radius: 0.02135  # m, ball radius
+
+  # kalman and oracle: where a blocked ball is sent
+  rebound:
+    mode: thrower  # block, thrower, away or point
+    x: 1.5  # m, world frame, rebound target for mode point
+    y: 0.0  # m, world frame, rebound target for mode point
+    max_angle_deg: 30.0  # degrees the paddle may turn from facing the ball
+    restitution: 0.6  # ball-on-paddle restitution the aim assumes
 
 # arm geometry, servos and controller
 arm:

@@ -133,6 +133,40 @@ std::optional<KeepOutViolation> keepOutPathViolation(const ArmConfig& c, const J
   return std::nullopt;
 }
 
+TargetSolution solvePaddleTarget(const ArmConfig& config, const JointAngles& present, const Pose2& paddle_target) {
+  TargetSolution out;
+  const IkResult ik = inverseKinematics(ArmGeometry::from(config), paddle_target);
+  if (ik.status != IkStatus::Ok) {
+    out.code = ArmStatusCode::Unreachable;
+    return out;
+  }
+  const JointLimits limits = JointLimits::from(config);
+  // Ranked against where the joints are, not where they were last sent: the
+  // travel still to go is what decides which way is faster.
+  const std::optional<int> way = chooseWay(ik, present, limits, degToRad(config.way_tie_tolerance_deg));
+  if (!way) {
+    out.code = ArmStatusCode::JointLimit;
+    return out;
+  }
+  // The preferred Way first; the other one is a fallback if it is within the limits
+  // and clear, since a target the other elbow configuration reaches safely is not forbidden.
+  for (const int k : {*way, 1 - *way}) {
+    const JointAngles& goal = ik.ways[static_cast<std::size_t>(k)];
+    if (k != *way && !limits.contains(goal)) continue;
+    std::optional<KeepOutViolation> v = keepOutViolation(config, goal);
+    if (!v) v = keepOutPathViolation(config, present, goal);
+    if (!v) {
+      out.code = ArmStatusCode::Moving;
+      out.q = goal;
+      out.way = k + 1;
+      return out;
+    }
+    if (out.detail.empty()) out.detail = "way " + std::to_string(k + 1) + ": " + v->what;
+  }
+  out.code = ArmStatusCode::KeepOut;
+  return out;
+}
+
 ArmController::ArmController(const ArmConfig& config, ServoBus& bus)
     : config_(validated(config)),
       geometry_(ArmGeometry::from(config)),
@@ -176,32 +210,10 @@ ArmStatus ArmController::cycle(const std::optional<Pose2>& paddle_target) {
     return status_;
   }
 
-  const IkResult ik = inverseKinematics(geometry_, *paddle_target);
-  if (ik.status != IkStatus::Ok) {
-    status_.code = ArmStatusCode::Unreachable;
-    return status_;
-  }
-  // Ranked against where the joints are, not where they were last sent: the
-  // travel still to go is what decides which way is faster.
-  const std::optional<int> way = chooseWay(ik, present, limits_, degToRad(config_.way_tie_tolerance_deg));
-  if (!way) {
-    status_.code = ArmStatusCode::JointLimit;
-    return status_;
-  }
-
-  // The preferred Way first; the other one is a fallback if it is within the limits
-  // and clear, since a target the other elbow configuration reaches safely is not forbidden.
-  std::optional<KeepOutViolation> refused;
-  for (const int k : {*way, 1 - *way}) {
-    const JointAngles& goal = ik.ways[static_cast<std::size_t>(k)];
-    if (k != *way && !limits_.contains(goal)) continue;
-    std::optional<KeepOutViolation> v = keepOutViolation(config_, goal);
-    if (!v) v = keepOutPathViolation(config_, present, goal);
-    if (!v) return write(goal, k + 1);
-    if (!refused) refused = KeepOutViolation{"way " + std::to_string(k + 1) + ": " + v->what};
-  }
-  status_.code = ArmStatusCode::KeepOut;
-  status_.detail = refused->what;
+  TargetSolution solution = solvePaddleTarget(config_, present, *paddle_target);
+  if (solution.code == ArmStatusCode::Moving) return write(solution.q, solution.way);
+  status_.code = solution.code;
+  status_.detail = std::move(solution.detail);
   return status_;
 }
 

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "gk/planner/kalman_planner.hpp"
 #include "gk/planner/seed_planner.hpp"
 
 namespace gk {
@@ -17,7 +18,7 @@ public:
     return {};
   }
   void reset() override { tracker_.reset(); }
-  const Tracker& tracker() const override { return tracker_; }
+  std::vector<TrackSummary> tracks() const override { return seedTracks(tracker_); }
 
 private:
   Tracker tracker_;
@@ -25,8 +26,18 @@ private:
 
 } // namespace
 
-std::unique_ptr<Planner> makePlanner(const PlannerConfig& config, const ArmConfig& /*arm*/) {
+std::shared_ptr<const ReachModel> makeReachModel(const PlannerConfig& config, const ArmConfig& arm) {
+  return std::make_shared<const ReachModel>(arm, degToRad(config.intercept.reach_tolerance_deg));
+}
+
+std::unique_ptr<Planner> makePlanner(const PlannerConfig& config, const ArmConfig& arm,
+                                     std::shared_ptr<const ReachModel> reach) {
+  const auto reachModel = [&] { return reach ? reach : makeReachModel(config, arm); };
   switch (config.kind) {
+  case PlannerKind::Kalman:
+    return std::make_unique<KalmanPlanner>(config, arm, reachModel());
+  case PlannerKind::Oracle:
+    return std::make_unique<OraclePlanner>(config, arm, reachModel());
   case PlannerKind::Seed:
     return std::make_unique<SeedPlanner>(config);
   case PlannerKind::None:

@@ -24,6 +24,30 @@ std::optional<ZonePrediction> SeedPlanner::predict(const TrackedBall& b) const {
   return predictZone(b.coordinate, line, speed, config_.inner_radius, config_.outer_radius);
 }
 
+std::vector<TrackSummary> seedTracks(const Tracker& tracker) {
+  std::vector<TrackSummary> out;
+  for (const TrackedBall& b : tracker.balls()) {
+    TrackSummary s;
+    s.id = b.id;
+    s.color = b.color;
+    s.odds = b.odds;
+    s.confirmed = tracker.confirmed(b);
+    s.t = b.t_coordinate;
+    s.p = b.coordinate;
+    s.v = b.velocity;
+    if (b.best_fit_line) {
+      Line2 line = *b.best_fit_line;
+      if (b.velocity.dot(line.direction) < 0.0) line.direction = -line.direction;
+      if (line.direction.x() < 0.0)
+        s.goal_line_y = line.point.y() + line.direction.y() * (-line.point.x() / line.direction.x());
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<TrackSummary> SeedPlanner::tracks() const { return seedTracks(tracker_); }
+
 Plan SeedPlanner::update(const DetectionFrame& frame, double /*now*/) {
   tracker_.update(frame);
   Plan plan;

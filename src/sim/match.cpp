@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "gk/arm/controller.hpp"
+#include "gk/planner/intercept.hpp"
 #include "gk/planner/planner.hpp"
 #include "gk/sim/camera_model.hpp"
 #include "gk/sim/rgbd_camera.hpp"
@@ -68,11 +69,17 @@ struct Clock {
   double now() const { return static_cast<double>(step) * dt; }
 };
 
-void releaseDue(World& world, const Shot& shot, std::size_t& released, double t) {
+/// Puts every ball due by t in play; `planner` (the keeper's run only) is told the truth,
+/// which only the oracle uses, and its answer replaces `target` when it has one.
+void releaseDue(World& world, const Shot& shot, std::size_t& released, double t, Planner* planner = nullptr,
+                std::optional<Pose2>* target = nullptr) {
   while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
     const BallRelease& b = shot.balls[released];
-    world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
+    const int id = world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
     ++released;
+    if (!planner) continue;
+    const Plan plan = planner->onTruth(BallTruth{id, b.color, RollingBall{t, b.p0, b.v0, b.rolling_decel}}, t);
+    if (plan.target) *target = plan.target->paddle;
   }
 }
 
@@ -120,7 +127,8 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
   if (!controller.readyAngles())
     throw ConfigError("arm.ready: the ready pose (" + std::to_string(config_.arm.ready.x) + ", " +
                       std::to_string(config_.arm.ready.y) + ") m is out of the arm's reach or joint limits");
-  (void)makePlanner(config_.planner, config_.arm);
+  reach_ = makeReachModel(config_.planner, config_.arm);
+  (void)makePlanner(config_.planner, config_.arm, reach_);
 }
 
 namespace {
@@ -222,7 +230,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   const JointAngles q_ready = *controller.readyAngles();
   bus.reset(q_ready);
   world.placeArm(q_ready);
-  auto planner = makePlanner(c.planner, c.arm);
+  auto planner = makePlanner(c.planner, c.arm, reach_);
   std::vector<CameraSlot> cameras = makeCameras(c, index);
   const double control_period = 1.0 / c.arm.control_rate;
   double t_next_control = 0.0;
@@ -251,7 +259,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
         }
       }
     }
-    releaseDue(world, shot, released, t);
+    releaseDue(world, shot, released, t, planner.get(), &target);
     while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + kEps) {
       const DetectionFrame& frame = in_flight.begin()->second;
       ++result.stats.frames;
@@ -268,6 +276,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
     if (t + kEps >= t_next_control) {
       bus.setTime(t);
       const ArmStatus status = controller.cycle(target);
+      planner->armState(status.q_present, t);
       if (status.code == ArmStatusCode::Unreachable || status.code == ArmStatusCode::JointLimit ||
           status.code == ArmStatusCode::KeepOut)
         ++result.stats.unreachable;
@@ -301,8 +310,15 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
     o.fate_unguarded = unguarded[i];
     o.on_target = unguarded[i] == BallFate::Goal;
     if (i < world.balls().size()) {
-      o.fate = world.balls()[i].fate;
-      o.arm_contacts = world.balls()[i].arm_contacts;
+      const BallState& b = world.balls()[i];
+      o.fate = b.fate;
+      o.arm_contacts = b.arm_contacts;
+      o.p_final = b.p;
+      if (b.v_rebound && b.p_rebound && b.v_rebound->norm() > 1e-6) {
+        o.rebound_heading = std::atan2(b.v_rebound->y(), b.v_rebound->x());
+        const Vec2 want = reboundDirection(c.planner.rebound, *b.p_rebound, shot.balls[i].p0);
+        if (want.norm() > 0.5) o.aim_error = wrapAngle(*o.rebound_heading - std::atan2(want.y(), want.x()));
+      }
     }
     result.balls.push_back(o);
   }

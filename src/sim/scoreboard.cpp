@@ -2,7 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace gk {
+namespace {
+
+std::string degOrNull(const std::optional<double>& rad) {
+  return rad ? fmt::format("{:.2f}", radToDeg(*rad)) : std::string("null");
+}
+
+} // namespace
 
 std::string_view toString(BallFate f) {
   switch (f) {
@@ -55,7 +65,37 @@ std::string Scoreboard::table() const {
   for (const BandScore& b : bands_) row(fmt::format("{:.1f}-{:.1f} m/s", b.min_speed, b.max_speed), b);
   row("all", total_);
   if (deflected_in_ > 0) s += fmt::format("({} off-target balls deflected into the goal)\n", deflected_in_);
+  const ReboundSummary r = rebounds();
+  if (r.blocked > 0) {
+    s += fmt::format("rebounds: {} balls left the arm, {} stayed out of the goal", r.blocked, r.kept_out);
+    if (r.aimed > 0)
+      s += fmt::format("; aim error median {:.1f} deg, {:.0f} % within 20 deg", radToDeg(r.median_aim_error),
+                       100.0 * r.within_20deg / r.aimed);
+    s += "\n";
+  }
   return s;
+}
+
+ReboundSummary Scoreboard::rebounds() const {
+  ReboundSummary r;
+  std::vector<double> errors;
+  for (const ShotResult& shot : results_) {
+    for (const BallOutcome& o : shot.balls) {
+      if (!o.rebound_heading) continue;
+      ++r.blocked;
+      r.kept_out += o.goal() ? 0 : 1;
+      if (!o.aim_error) continue;
+      errors.push_back(std::abs(*o.aim_error));
+      r.within_20deg += std::abs(*o.aim_error) <= degToRad(20.0) ? 1 : 0;
+    }
+  }
+  r.aimed = static_cast<int>(errors.size());
+  if (!errors.empty()) {
+    std::sort(errors.begin(), errors.end());
+    const std::size_t n = errors.size();
+    r.median_aim_error = n % 2 == 1 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
+  }
+  return r;
 }
 
 std::string Scoreboard::shotLine(const ShotResult& shot) {
@@ -64,9 +104,13 @@ std::string Scoreboard::shotLine(const ShotResult& shot) {
     const BallRelease& r = o.release;
     const char* verdict = !o.on_target ? (o.goal() ? "off target, deflected in" : "off target")
                                        : (o.saved() ? "on target, SAVED" : "on target, GOAL");
-    line += fmt::format("shot {:4d}  {:<6}  {:4.2f} m/s  from ({:5.2f}, {:+5.2f}) m  aim y {:+6.3f} m  {}{}\n",
+    std::string rebound;
+    if (o.rebound_heading)
+      rebound = fmt::format(", left the arm at {:+.0f} deg{}", radToDeg(*o.rebound_heading),
+                            o.aim_error ? fmt::format(" ({:+.0f} deg off aim)", radToDeg(*o.aim_error)) : "");
+    line += fmt::format("shot {:4d}  {:<6}  {:4.2f} m/s  from ({:5.2f}, {:+5.2f}) m  aim y {:+6.3f} m  {}{}{}\n",
                         shot.index + 1, toString(r.color), r.speed, r.p0.x(), r.p0.y(), r.aim_y, verdict,
-                        o.on_target ? "" : fmt::format(" ({})", toString(o.fate_unguarded)));
+                        o.on_target ? "" : fmt::format(" ({})", toString(o.fate_unguarded)), rebound);
   }
   return line;
 }
@@ -85,6 +129,12 @@ std::string Scoreboard::json(const Config& config) const {
   for (std::size_t i = 0; i < bands_.size(); ++i) s += "    " + band(bands_[i]) + (i + 1 < bands_.size() ? ",\n" : "\n");
   s += "  ],\n";
   s += fmt::format("  \"planner\": \"{}\",\n", choiceName(kPlannerKindChoices, config.planner.kind));
+  const ReboundSummary rb = rebounds();
+  s += fmt::format(
+      R"(  "rebound": {{"mode": "{}", "blocked": {}, "kept_out": {}, "aimed": {}, "median_aim_error_deg": {:.3f}, "within_20deg": {}}},)"
+      "\n",
+      choiceName(kReboundModeChoices, config.planner.rebound.mode), rb.blocked, rb.kept_out, rb.aimed,
+      radToDeg(rb.median_aim_error), rb.within_20deg);
   s += fmt::format("  \"sensor\": \"{}\",\n  \"cameras\": {},\n  \"servo_bus\": \"{}\",\n",
                    choiceName(kSensorKindChoices, config.sim.sensor), 1 + config.extra_cameras.size(),
                    choiceName(kServoBusKindChoices, config.sim.servo_bus));
@@ -98,10 +148,11 @@ std::string Scoreboard::json(const Config& config) const {
       s += first ? "" : ",\n";
       first = false;
       s += fmt::format(
-          R"(    {{"shot": {}, "color": "{}", "speed": {:.4f}, "release": [{:.4f}, {:.4f}], "aim_y": {:.4f}, "rolling_decel": {:.4f}, "on_target": {}, "fate": "{}", "saved": {}, "arm_contacts": {}, "frames": {}, "plans": {}, "unreachable_cycles": {}}})",
+          R"(    {{"shot": {}, "color": "{}", "speed": {:.4f}, "release": [{:.4f}, {:.4f}], "aim_y": {:.4f}, "rolling_decel": {:.4f}, "on_target": {}, "fate": "{}", "saved": {}, "arm_contacts": {}, "frames": {}, "plans": {}, "unreachable_cycles": {}, "final": [{:.4f}, {:.4f}], "rebound_heading_deg": {}, "aim_error_deg": {}}})",
           r.index + 1, toString(o.release.color), o.release.speed, o.release.p0.x(), o.release.p0.y(),
           o.release.aim_y, o.release.rolling_decel, o.on_target, toString(o.fate), o.saved(), o.arm_contacts,
-          r.stats.frames, r.stats.plans, r.stats.unreachable);
+          r.stats.frames, r.stats.plans, r.stats.unreachable, o.p_final.x(), o.p_final.y(), degOrNull(o.rebound_heading),
+          degOrNull(o.aim_error));
     }
   }
   s += "\n  ]\n}\n";

@@ -221,13 +221,18 @@ void World::step(double dt) {
   t_ += dt;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
     BallState& s = balls_[i];
-    s.arm_contacts += m.pending_contacts[i];
+    const int began = m.pending_contacts[i];
+    s.arm_contacts += began;
     m.pending_contacts[i] = 0;
     if (s.fate != BallFate::Rolling && s.fate != BallFate::Stopped) continue;
     b2Body* body = m.ball_bodies[i];
     const Vec2 prev = s.p;
     s.p = fromB2(body->GetPosition());
     s.v = fromB2(body->GetLinearVelocity());
+    if (began > 0) {
+      s.p_rebound = s.p;
+      s.v_rebound = s.v;
+    }
     if (prev.x() > 0.0 && s.p.x() <= 0.0) {
       const double y0 = prev.y() + (s.p.y() - prev.y()) * prev.x() / (prev.x() - s.p.x());
       s.fate = std::abs(y0) <= shots.goal_half_width ? BallFate::Goal : BallFate::Wide;

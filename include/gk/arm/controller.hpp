@@ -44,6 +44,20 @@ std::optional<KeepOutViolation> keepOutViolation(const ArmConfig& config, const 
 std::optional<KeepOutViolation> keepOutPathViolation(const ArmConfig& config, const JointAngles& from,
                                                      const JointAngles& to);
 
+/// How the controller would answer a paddle target: the goals it would write, or why not.
+struct TargetSolution {
+  ArmStatusCode code = ArmStatusCode::Unreachable; ///< Moving (q and way valid), Unreachable, JointLimit or KeepOut.
+  JointAngles q{};    ///< Radians, goal joint angles.
+  int way = 0;        ///< 1 or 2.
+  std::string detail; ///< For KeepOut: which part entered which zone.
+};
+
+/// The controller's target logic without the bus: inverse kinematics, the Way choice
+/// against `present` (radians), the joint limits and the keep-out zones on the pose and
+/// on the path there, falling back to the other Way. The planner's reach model calls it
+/// so that it times exactly the motion the controller will command.
+TargetSolution solvePaddleTarget(const ArmConfig& config, const JointAngles& present, const Pose2& paddle_target);
+
 class ArmController {
 public:
   /// Throws std::invalid_argument on an inconsistent configuration (e.g. min > max limit).

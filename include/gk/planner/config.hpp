@@ -5,12 +5,125 @@
 namespace gk {
 
 enum class PlannerKind {
-  Seed, ///< The report's planner.
-  None, ///< No planner: the arm holds its ready pose. The baseline of a keeper that never moves.
+  Kalman, ///< Kalman ball filter + reachability-aware intercept (the default).
+  Seed,   ///< The report's planner.
+  Oracle, ///< Knows each ball's true release state (simulation only): the arm's physical limit.
+  None,   ///< No planner: the arm holds its ready pose. The baseline of a keeper that never moves.
 };
 
-inline constexpr Choice<PlannerKind> kPlannerKindChoices[] = {{"seed", PlannerKind::Seed},
+inline constexpr Choice<PlannerKind> kPlannerKindChoices[] = {{"kalman", PlannerKind::Kalman},
+                                                              {"seed", PlannerKind::Seed},
+                                                              {"oracle", PlannerKind::Oracle},
                                                               {"none", PlannerKind::None}};
+
+/// Which clock a detection's time comes from.
+enum class TimestampSource {
+  Exposure, ///< DetectionFrame::t_exposure: mid-exposure, stamped by the camera (sim, RealSense metadata).
+  Arrival,  ///< The time the frame reached the planner minus filter.camera_latency (no camera clock).
+};
+
+inline constexpr Choice<TimestampSource> kTimestampSourceChoices[] = {{"exposure", TimestampSource::Exposure},
+                                                                      {"arrival", TimestampSource::Arrival}};
+
+/// The extended Kalman filter of each ball: state position, velocity and rolling
+/// deceleration in the ground plane (frame W), the ball decelerating along its velocity.
+struct FilterConfig {
+  /// m/s^2: prior mean of the rolling deceleration, refined online per ball. Felt and
+  /// carpet roll golf balls at 0.25-0.45 m/s^2 (docs/physics.md); RoboCup's fields 0.3-0.4.
+  double decel_prior = 0.35;
+  double decel_prior_sigma = 0.15;  ///< m/s^2, standard deviation of that prior.
+  /// m^2/s^3: spectral density of white acceleration noise (felt seams, bumps, the model's
+  /// own error); the velocity's random walk.
+  double accel_noise = 0.02;
+  /// m^2/s^5: spectral density of the deceleration's random walk.
+  double decel_noise = 0.01;
+  /// Metres: position standard deviation assumed for a detection that carries no covariance.
+  double fallback_sigma = 0.01;
+  /// Squared Mahalanobis distance (2 dof) within which a detection may update a ball:
+  /// 13.8 keeps 99.9 % of true detections.
+  double gate_chi2 = 13.8;
+  TimestampSource timestamps = TimestampSource::Exposure;
+  /// Seconds from mid-exposure to the planner, used with timestamps: arrival (CameraConfig::latency).
+  double camera_latency = 0.040;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("decel_prior", decel_prior, Range{0.0, 20.0}, "m/s^2, prior mean of the rolling deceleration");
+    v.value("decel_prior_sigma", decel_prior_sigma, Range{0.0, 20.0}, "m/s^2, prior standard deviation of it");
+    v.value("accel_noise", accel_noise, Range{0.0, 100.0}, "m^2/s^3, white acceleration noise density");
+    v.value("decel_noise", decel_noise, Range{0.0, 100.0}, "m^2/s^5, random walk density of the deceleration");
+    v.value("fallback_sigma", fallback_sigma, Range{1e-5, 1.0}, "m, detection sigma when it carries no covariance");
+    v.value("gate_chi2", gate_chi2, Range{0.1, 1000.0}, "squared Mahalanobis gate of a detection (2 dof)");
+    v.choice("timestamps", timestamps, std::span{kTimestampSourceChoices},
+             "exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)");
+    v.value("camera_latency", camera_latency, Range{0.0, 1.0}, "s, mid-exposure to arrival, for timestamps: arrival");
+  }
+};
+
+/// Where the kalman and oracle planners meet a ball.
+struct InterceptConfig {
+  double sample_step = 0.01;   ///< Metres between candidate points along a predicted path (TIGERs: 10 mm).
+  double time_margin = 0.03;   ///< Seconds the paddle must be in place before the ball.
+  double reach_tolerance_deg = 1.5; ///< Degrees: a joint within this of its goal has arrived.
+  /// Seconds from a plan to its goals reaching the servos: the wait for the next control
+  /// cycle (5 ms at 200 Hz) and the bus write. The servos' own command delay is in arm.*.
+  double command_latency = 0.006;
+  double goal_half_width = 0.175; ///< Metres: the goal mouth is x = 0, |y| <= this.
+  /// Metres beyond the goal's half width (ball radius included) that a path may pass and
+  /// still be treated as a threat.
+  double threat_margin = 0.03;
+  /// Seconds: a new intercept point replaces the one the arm is going to only if the
+  /// ball reaches it this much sooner (or the old one is no longer reachable in time).
+  double hold_time = 0.05;
+  double horizon = 3.0;        ///< Seconds of predicted path considered.
+  double ball_radius = 0.02135;///< Metres.
+
+  template <class V>
+  void visit(V& v) {
+    v.value("sample_step", sample_step, Range{0.001, 0.2}, "m between candidate points on a path");
+    v.value("time_margin", time_margin, Range{0.0, 1.0}, "s the paddle must be in place before the ball");
+    v.value("reach_tolerance_deg", reach_tolerance_deg, Range{0.05, 20.0}, "degrees, a joint within this has arrived");
+    v.value("command_latency", command_latency, Range{0.0, 1.0}, "s, plan to goals at the servos");
+    v.value("goal_half_width", goal_half_width, Range{0.01, 5.0}, "m, half width of the goal mouth");
+    v.value("threat_margin", threat_margin, Range{0.0, 1.0}, "m beyond the goal a path still threatens");
+    v.value("hold_time", hold_time, Range{0.0, 1.0}, "s sooner a new point must be to replace the current one");
+    v.value("horizon", horizon, Range{0.1, 30.0}, "s of predicted path considered");
+    v.value("ball_radius", ball_radius, Range{0.005, 0.2}, "m, ball radius");
+  }
+};
+
+/// Where a blocked ball should go (the report's future work: aiming the rebound).
+enum class ReboundMode {
+  Block,   ///< No aim: the paddle faces the ball.
+  Thrower, ///< Back to where the ball was first seen.
+  Away,    ///< Straight away from the goal's centre.
+  Point,   ///< Towards rebound.x, rebound.y.
+};
+
+inline constexpr Choice<ReboundMode> kReboundModeChoices[] = {{"block", ReboundMode::Block},
+                                                              {"thrower", ReboundMode::Thrower},
+                                                              {"away", ReboundMode::Away},
+                                                              {"point", ReboundMode::Point}};
+
+struct ReboundConfig {
+  ReboundMode mode = ReboundMode::Thrower;
+  double x = 1.5;               ///< Metres, frame W: the target with mode point.
+  double y = 0.0;               ///< Metres, frame W.
+  /// Degrees the paddle may turn from facing the ball: more aims wider but narrows the
+  /// paddle the ball sees (its width times the cosine).
+  double max_angle_deg = 30.0;
+  /// Restitution the aim assumes for ball on paddle (the simulator's physics.md figure).
+  double restitution = 0.6;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, std::span{kReboundModeChoices}, "block, thrower, away or point");
+    v.value("x", x, Range{-20.0, 20.0}, "m, world frame, rebound target for mode point");
+    v.value("y", y, Range{-20.0, 20.0}, "m, world frame, rebound target for mode point");
+    v.value("max_angle_deg", max_angle_deg, Range{0.0, 80.0}, "degrees the paddle may turn from facing the ball");
+    v.value("restitution", restitution, Range{0.0, 1.0}, "ball-on-paddle restitution the aim assumes");
+  }
+};
 
 /// The report's tracker: balls with odds and histories (II.B.2).
 struct TrackerConfig {
@@ -43,17 +156,24 @@ struct TrackerConfig {
 };
 
 struct PlannerConfig {
-  PlannerKind kind = PlannerKind::Seed;
+  PlannerKind kind = PlannerKind::Kalman;
   double inner_radius = 0.10;  ///< Metres, inner semicircle of the target zone (II.B.3).
   double outer_radius = 0.175; ///< Metres, outer semicircle: where the arm intercepts.
   TrackerConfig tracker;
+  FilterConfig filter;
+  InterceptConfig intercept;
+  ReboundConfig rebound;
 
   template <class V>
   void visit(V& v) {
-    v.choice("kind", kind, std::span{kPlannerKindChoices}, "planner: seed (the report's) or none (arm holds its ready pose)");
+    v.choice("kind", kind, std::span{kPlannerKindChoices},
+             "kalman (filter + intercept), seed (the report's), oracle (true ball states, sim only) or none");
     v.value("inner_radius", inner_radius, Range{0.0, 2.0}, "m, inner semicircle of the target zone");
     v.value("outer_radius", outer_radius, Range{0.01, 2.0}, "m, outer semicircle of the target zone");
-    v.section("tracker", tracker, "ball tracker (report II.B.2)");
+    v.section("tracker", tracker, "ball tracker (report II.B.2); kalman uses its odds and first-sighting gate");
+    v.section("filter", filter, "kalman: extended Kalman filter per ball");
+    v.section("intercept", intercept, "kalman and oracle: choosing where the paddle meets the ball");
+    v.section("rebound", rebound, "kalman and oracle: where a blocked ball is sent");
   }
 };
 

@@ -3,11 +3,14 @@
 /// threads, clocks or transport; the caller passes time in.
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "gk/arm/config.hpp"
+#include "gk/arm/kinematics.hpp"
+#include "gk/arm/reach.hpp"
 #include "gk/common/geometry.hpp"
+#include "gk/planner/ball_model.hpp"
 #include "gk/planner/config.hpp"
-#include "gk/planner/tracker.hpp"
 #include "gk/vision/detection.hpp"
 
 namespace gk {
@@ -15,7 +18,7 @@ namespace gk {
 /// Where the arm should put its paddle, and why.
 struct PlanTarget {
   Pose2 paddle;           ///< Paddle face centre (metres) and facing (radians), frame W.
-  int ball_id = 0;        ///< Tracked ball it answers.
+  int ball_id = 0;        ///< Tracked ball it answers; 0 for the ready pose.
   double t_arrival = 0.0; ///< Seconds (planner clock): when the ball is predicted to get there.
 };
 
@@ -23,17 +26,48 @@ struct Plan {
   std::optional<PlanTarget> target; ///< Empty: nothing to do, the arm holds its goals.
 };
 
+/// A tracked ball as any planner reports it (for logs, displays and the LCM world state).
+struct TrackSummary {
+  int id = 0;
+  BallColor color = BallColor::Green;
+  double odds = 0.0;
+  bool confirmed = false;
+  double t = 0.0;            ///< Seconds, the time p and v hold for.
+  Vec2 p{0.0, 0.0};          ///< Metres, frame W.
+  Vec2 v{0.0, 0.0};          ///< m/s, frame W.
+  double decel = 0.0;        ///< m/s^2 (kalman: estimated; seed: 0, it assumes constant speed).
+  std::optional<double> goal_line_y; ///< Metres: where its predicted line crosses x = 0.
+};
+
+/// A ball's true release, which only a simulator knows (the oracle planner's input).
+struct BallTruth {
+  int id = 0;             ///< Ball index within the shot, from 1.
+  BallColor color = BallColor::Green;
+  RollingBall path;       ///< From its release: t0, p0, v0 and its true deceleration.
+};
+
 class Planner {
 public:
   virtual ~Planner() = default;
   /// One camera frame delivered at time `now` (seconds, same clock as frame.t_exposure).
   virtual Plan update(const DetectionFrame& frame, double now) = 0;
+  /// The arm's present joint angles (radians) at time t (seconds), after each control
+  /// cycle: intercept planning times the arm's motion from them.
+  virtual void armState(const JointAngles& /*q_present*/, double /*t*/) {}
+  /// A ball released at `now`, known exactly (simulation only). Only the oracle uses it.
+  virtual Plan onTruth(const BallTruth& /*ball*/, double /*now*/) { return {}; }
   /// Forgets every ball (between independent shots).
   virtual void reset() = 0;
-  virtual const Tracker& tracker() const = 0;
+  virtual std::vector<TrackSummary> tracks() const = 0;
 };
 
-/// The planner named by config.kind. Throws std::invalid_argument on bad settings.
-std::unique_ptr<Planner> makePlanner(const PlannerConfig& config, const ArmConfig& arm);
+/// The planner named by config.kind. `reach` times the arm's motion for kalman and oracle
+/// (built from `arm` and intercept.reach_tolerance_deg when null; building one takes
+/// ~50 ms, so share it). Throws std::invalid_argument on bad settings.
+std::unique_ptr<Planner> makePlanner(const PlannerConfig& config, const ArmConfig& arm,
+                                     std::shared_ptr<const ReachModel> reach = nullptr);
+
+/// The reach model makePlanner would build for these settings.
+std::shared_ptr<const ReachModel> makeReachModel(const PlannerConfig& config, const ArmConfig& arm);
 
 } // namespace gk

@@ -1,9 +1,12 @@
 #pragma once
 /// A simulated match: shots rolled at the goalkeeper, each run twice on the virtual
 /// clock (without the keeper, to know whether it was on target; with it, to score).
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "gk/arm/reach.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/shots.hpp"
 #include "gk/sim/world.hpp"
@@ -16,6 +19,12 @@ struct BallOutcome {
   BallFate fate = BallFate::Rolling;   ///< What happened with the keeper.
   BallFate fate_unguarded = BallFate::Rolling; ///< What happened without it.
   int arm_contacts = 0;                ///< Contacts with the paddle, links or base.
+  /// Radians, frame W: heading the ball left its last arm contact with; unset without contact.
+  std::optional<double> rebound_heading;
+  /// Radians: rebound_heading minus the heading planner.rebound asked for from the contact
+  /// point, wrapped to (-pi, pi]; unset without contact or with rebound mode block.
+  std::optional<double> aim_error;
+  Vec2 p_final{0.0, 0.0};              ///< Metres, frame W: where it was when the shot ended.
 
   bool goal() const { return fate == BallFate::Goal; }
   bool saved() const { return on_target && !goal(); }
@@ -61,6 +70,7 @@ private:
   ShotResult run(int index, bool real_time) const;
 
   Config config_;
+  std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner.
 };
 
 /// The time step loop shared by both runs of a shot ends when every ball has been

@@ -20,6 +20,15 @@ struct BandScore {
   double saveRate() const { return on_target > 0 ? static_cast<double>(saves) / on_target : 0.0; }
 };
 
+/// Where blocked balls went (BallOutcome::rebound_heading, aim_error).
+struct ReboundSummary {
+  int blocked = 0;      ///< Balls that touched the arm.
+  int kept_out = 0;     ///< Of those, balls that did not end in the goal.
+  int aimed = 0;        ///< Of those, balls with an aim (rebound mode not block).
+  double median_aim_error = 0.0; ///< Radians, median |aim error|.
+  int within_20deg = 0; ///< Aimed balls within 20 degrees of their aim.
+};
+
 class Scoreboard {
 public:
   Scoreboard();
@@ -32,6 +41,7 @@ public:
   int goals() const { return goals_; }
   const std::vector<BandScore>& bands() const { return bands_; }
   double saveRate() const { return total_.saveRate(); }
+  ReboundSummary rebounds() const;
 
   /// The summary table printed after a match.
   std::string table() const;

@@ -2,6 +2,7 @@
 /// The simulated world: golf balls rolling on the felt and the arm as kinematic
 /// bodies, through Box2D, seen from above (frame W's ground plane).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "gk/arm/config.hpp"
@@ -41,6 +42,10 @@ struct BallState {
   double rolling_decel = 0.0;///< m/s^2.
   BallFate fate = BallFate::Rolling;
   int arm_contacts = 0;      ///< Contacts begun with the paddle, links or base.
+  /// Where it was and how fast it left when its last contact with the arm began (after
+  /// Box2D resolved it): where a blocked ball went. Unset before any contact.
+  std::optional<Vec2> p_rebound;  ///< Metres, frame W.
+  std::optional<Vec2> v_rebound;  ///< m/s, frame W.
 };
 
 class World {

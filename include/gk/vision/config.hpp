@@ -1,5 +1,6 @@
 #pragma once
 /// Camera and detector configuration (report section II.A).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -118,6 +119,19 @@ inline double depthRms(const CameraConfig& c, double z) {
   return z * z * c.subpixel / (c.depth.fx * c.baseline);
 }
 
+/// m^2, camera frame C: covariance of a ball centre at p_C (metres) fitted to `depth_pixels`
+/// depth pixels: range noise range_scale * depthRms(z) / sqrt(depth_pixels) along the line
+/// of sight (a fit averages its pixels, range_scale says how well), and lateral_px colour
+/// pixels across it. The model both the detector and the simulated camera report.
+inline Mat3 detectionCovariance_C(const CameraConfig& c, const Vec3& p_C, double depth_pixels, double range_scale,
+                                  double lateral_px) {
+  const Vec3 ray = p_C.normalized();
+  const double sigma_range = range_scale * depthRms(c, p_C.z()) / std::sqrt(std::max(1.0, depth_pixels));
+  const double sigma_lateral = lateral_px * p_C.z() / c.color.fx;
+  return sigma_range * sigma_range * ray * ray.transpose() +
+         sigma_lateral * sigma_lateral * (Mat3::Identity() - ray * ray.transpose());
+}
+
 /// A colour's segmentation thresholds, in OpenCV's 8-bit HSV (H 0..180, i.e. degrees / 2;
 /// S and V 0..255). h_min > h_max wraps through red (e.g. 170..10).
 struct HsvRange {
@@ -182,6 +196,11 @@ struct DetectorConfig {
   /// scattered pixels (colour noise) is not: at most 0.65 in random colour noise, 0.99 on balls.
   double min_color_fill = 0.8;
   CenterMethod center = CenterMethod::SphereFit;
+  /// The covariance each detection carries (detectionCovariance_C): range noise this many
+  /// times depthRms / sqrt(points), what the sphere fit achieves on rendered D435 frames
+  /// (`goalkeeper bench vision`), and lateral_noise_px pixels across the line of sight.
+  double range_noise_scale = 5.0;
+  double lateral_noise_px = 0.5;   ///< Colour pixels, centre noise across the line of sight.
   int ransac_seed = 1;              ///< RANSAC samples are seeded per frame from this and the frame number.
 
   template <class V>
@@ -208,6 +227,9 @@ struct DetectorConfig {
             "lateral RMS spread of a ball's points, as a fraction of a whole ball's r / sqrt(2)");
     v.value("min_color_fill", min_color_fill, Range{0.0, 1.0}, "fraction of a ball's blob pixels in its HSV range");
     v.choice("center", center, std::span{kCenterMethodChoices}, "sphere_fit (true centre) or centroid (the report's)");
+    v.value("range_noise_scale", range_noise_scale, Range{0.0, 100.0},
+            "covariance reported: range sigma = this * depth RMS / sqrt(points)");
+    v.value("lateral_noise_px", lateral_noise_px, Range{0.0, 100.0}, "covariance reported: pixels across the line of sight");
     v.value("ransac_seed", ransac_seed, Range{0, 2147483647}, "seed of RANSAC sampling");
   }
 };

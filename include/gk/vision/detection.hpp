@@ -27,6 +27,9 @@ struct Detection {
   BallColor color = BallColor::Green;
   Vec3 p_W{0.0, 0.0, 0.0}; ///< Ball centre, metres, world frame.
   double quality = 1.0;    ///< 0..1, the detector's confidence (inlier ratio of the sphere fit).
+  /// m^2, frame W: covariance of p_W from the D435 noise model (range noise along the line
+  /// of sight, which grows with range; pixel noise across it). All zero when unknown.
+  Mat3 cov_W = Mat3::Zero();
 };
 
 /// All balls detected in one camera frame.

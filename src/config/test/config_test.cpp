@@ -699,9 +699,11 @@ TEST(Config, WritesHeaderSectionDocsAndKeyDocs) {
   EXPECT_EQ(yaml.rfind("# goalkeeper configuration", 0), 0U) << yaml;
   EXPECT_NE(yaml.find("`goalkeeper config defaults`"), std::string::npos);
   EXPECT_NE(yaml.find("struct defaults"), std::string::npos);
-  EXPECT_NE(yaml.find("\n# central planner\nplanner:\n  kind: seed  # planner: seed (the report's) or none (arm holds its ready pose)\n"),
+  EXPECT_NE(yaml.find("\n# central planner\nplanner:\n  kind: kalman  # kalman (filter + intercept), seed (the report's), oracle (true ball "
+                      "states, sim only) or none\n"),
             std::string::npos);
-  EXPECT_NE(yaml.find("\n  # ball tracker (report II.B.2)\n  tracker:\n    coordinate_history: 5  # samples"),
+  EXPECT_NE(yaml.find("\n  # ball tracker (report II.B.2); kalman uses its odds and first-sighting gate\n  tracker:\n"
+                      "    coordinate_history: 5  # samples"),
             std::string::npos);
 }
 

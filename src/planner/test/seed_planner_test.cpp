@@ -80,12 +80,13 @@ TEST(NonePlanner, NeverTargets) {
     plan = planner->update(frame(t, {{BallColor::Blue, Vec3(1.0 - 2.0 * t, 0.0, 0.021), 1.0}}), t);
   }
   EXPECT_FALSE(plan.target);
-  EXPECT_EQ(planner->tracker().balls().size(), 1u);
+  EXPECT_EQ(planner->tracks().size(), 1u);
 }
 
 // makePlanner builds the configured kind and rejects an inner radius outside the outer one.
 TEST(SeedPlanner, Factory) {
   PlannerConfig cfg;
+  cfg.kind = PlannerKind::Seed;
   EXPECT_NE(makePlanner(cfg, ArmConfig{}), nullptr);
   cfg.inner_radius = 0.3;
   EXPECT_THROW(makePlanner(cfg, ArmConfig{}), std::invalid_argument);

@@ -1,0 +1,49 @@
+#pragma once
+/// How long the arm takes to put its paddle somewhere: the servo model's own motion,
+/// timed once per joint and looked up, so a planner can rank hundreds of candidate
+/// intercept points per frame against what the servos can really do.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "gk/arm/config.hpp"
+#include "gk/arm/controller.hpp"
+#include "gk/arm/kinematics.hpp"
+
+namespace gk {
+
+/// A paddle target the arm can take, and when it gets there.
+struct Reach {
+  JointAngles q_goal{}; ///< Radians, the goals the controller would write.
+  int way = 0;          ///< 1 or 2, as ArmController chooses.
+  double time = 0.0;    ///< Seconds from the goals being written to every joint settled within tolerance.
+};
+
+class ReachModel {
+public:
+  /// Times each joint with gk::ServoMotion (its datasheet speed, acceleration, P band and
+  /// command delay) from rest over every travel up to its joint range, in steps of
+  /// `table_step` radians; a joint has arrived when it stays within `tolerance` radians
+  /// of its goal. Throws std::invalid_argument for a non-positive tolerance or step.
+  ReachModel(const ArmConfig& arm, double tolerance, double table_step = degToRad(0.5));
+
+  /// Seconds for joint j (0 shoulder, 1 elbow, 2 wrist) to travel |dq| radians from rest
+  /// and settle, command delay included (linear between table entries).
+  double jointTime(int j, double dq) const;
+  /// Seconds until all three joints have moved from `from` to `to` (they move at once).
+  double moveTime(const JointAngles& from, const JointAngles& to) const;
+  /// The controller's answer to `paddle` from `from` (solvePaddleTarget) and its time;
+  /// nullopt when the controller would refuse it.
+  std::optional<Reach> reach(const JointAngles& from, const Pose2& paddle) const;
+
+  const ArmConfig& arm() const { return arm_; }
+  double tolerance() const { return tolerance_; }
+
+private:
+  ArmConfig arm_;
+  double tolerance_;
+  double step_;
+  std::array<std::vector<double>, 3> table_; ///< Seconds, entry k for a travel of k * step_.
+};
+
+} // namespace gk

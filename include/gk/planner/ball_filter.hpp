@@ -1,0 +1,57 @@
+#pragma once
+/// The extended Kalman filter of one rolling ball (frame W, SI units): state
+/// x = [px, py, vx, vy, a], the ball decelerating at a >= 0 along its velocity (RollingBall),
+/// measurements the detected centre's ground-plane position with the detection's covariance.
+#include <Eigen/Core>
+
+#include "gk/planner/ball_model.hpp"
+#include "gk/planner/config.hpp"
+
+namespace gk {
+
+using Mat2 = Eigen::Matrix2d;
+
+class BallFilter {
+public:
+  using State = Eigen::Matrix<double, 5, 1>;
+  using Covariance = Eigen::Matrix<double, 5, 5>;
+
+  /// Starts from two detections (t1 < t2, seconds; positions in metres, covariances in m^2):
+  /// position the second, velocity their difference over dt with the covariance that
+  /// follows from theirs, deceleration the configured prior. The report's filter failed
+  /// for want of such a start; a guess of zero speed with a small covariance never recovers.
+  /// Throws std::invalid_argument unless t2 > t1.
+  static BallFilter fromTwo(const FilterConfig& config, double t1, const Vec2& p1, const Mat2& R1, double t2,
+                            const Vec2& p2, const Mat2& R2);
+
+  /// Starts from a given state and covariance at time t (seconds).
+  BallFilter(const FilterConfig& config, double t, const State& x, const Covariance& P);
+
+  /// Moves the estimate to time t (seconds); an earlier t runs the model backwards (a late
+  /// frame from a second camera), with process noise for the time crossed either way.
+  void predict(double t);
+  /// Squared Mahalanobis distance of a measurement at the current time.
+  double mahalanobis2(const Vec2& z, const Mat2& R) const;
+  /// Folds in a measurement z (metres) with covariance R (m^2) at the current time.
+  void update(const Vec2& z, const Mat2& R);
+
+  double time() const { return t_; }          ///< Seconds, the time the estimate holds for.
+  const State& state() const { return x_; }
+  const Covariance& covariance() const { return P_; }
+  Vec2 position() const { return x_.head<2>(); }   ///< Metres.
+  Vec2 velocity() const { return x_.segment<2>(2); } ///< m/s.
+  double decel() const { return x_(4); }           ///< m/s^2.
+  /// The estimate as a path to predict along.
+  RollingBall ball() const { return {t_, position(), velocity(), std::max(0.0, decel())}; }
+
+  /// The motion model over dt seconds (either sign) and its Jacobian; exposed for tests.
+  static State propagate(const State& x, double dt, Covariance* F);
+
+private:
+  FilterConfig config_;
+  double t_ = 0.0;
+  State x_ = State::Zero();
+  Covariance P_ = Covariance::Identity();
+};
+
+} // namespace gk

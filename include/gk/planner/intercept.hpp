@@ -1,0 +1,89 @@
+#pragma once
+/// Where and when the paddle meets a ball: candidate points every sample_step along its
+/// predicted path, each timed for the arm by the reach model (the servos' own motion),
+/// the earliest one the arm reaches with margin chosen, several balls scheduled to save
+/// the most, the paddle turned to send the ball where ReboundConfig says.
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "gk/arm/reach.hpp"
+#include "gk/planner/ball_model.hpp"
+#include "gk/planner/config.hpp"
+
+namespace gk {
+
+/// A ball that will cross the goal mouth unless stopped.
+struct Threat {
+  int id = 0;
+  RollingBall path;          ///< Predicted motion, frame W.
+  Vec2 origin{0.0, 0.0};     ///< Metres, frame W: where it was first seen (rebound mode thrower).
+};
+
+/// One way of meeting a ball.
+struct Intercept {
+  int ball_id = 0;
+  Pose2 paddle;              ///< Paddle face centre and facing, frame W.
+  Vec2 p_ball{0.0, 0.0};     ///< Metres: the ball's centre when it touches the paddle.
+  double t_ball = 0.0;       ///< Seconds (planner clock): when it gets there.
+  double t_ready = 0.0;      ///< Seconds: when the paddle is there (command latency + reach time).
+  JointAngles q_goal{};      ///< Radians.
+  bool in_time = false;      ///< t_ready + time_margin <= t_ball.
+  double slack() const { return t_ball - t_ready; }
+};
+
+/// How to rank the points the arm reaches in time.
+enum class InterceptRule {
+  EarliestBall, ///< The first the ball gets to (kalman: less prediction, more room to correct).
+  SoonestArm,   ///< The one the arm reaches soonest (the oracle: most slack).
+};
+
+/// The paddle facing (radians, frame W) that sends a ball arriving with velocity v_in
+/// towards direction d_out, under reflection with restitution e about the paddle normal,
+/// turned at most max_angle (radians) from facing the ball. Faces the ball when d_out is zero.
+double aimFacing(const Vec2& v_in, const Vec2& d_out, double restitution, double max_angle);
+
+/// The direction (unit, frame W) a ball met at p should leave in, for the rebound mode;
+/// zero for mode block. `origin` is where the ball was first seen.
+Vec2 reboundDirection(const ReboundConfig& config, const Vec2& p, const Vec2& origin);
+
+class InterceptPlanner {
+public:
+  /// Throws std::invalid_argument if `reach` is null.
+  InterceptPlanner(const PlannerConfig& config, std::shared_ptr<const ReachModel> reach);
+
+  /// Whether the path crosses the goal mouth (widened by ball radius and threat_margin)
+  /// before it stops; `decel_margin` (m/s^2) is taken off its deceleration first, so an
+  /// uncertain slow ball counts as a threat.
+  bool threatens(const RollingBall& path, double decel_margin = 0.0) const;
+
+  /// Every candidate on the threat's path that the arm can take from `q_from`, the goals
+  /// being sent at `t_start` (seconds), in the order the ball reaches them; in time means
+  /// ready `margin` seconds before the ball (default intercept.time_margin).
+  std::vector<Intercept> candidates(const Threat& threat, const JointAngles& q_from, double t_start,
+                                    std::optional<double> margin = std::nullopt) const;
+
+  /// The intercept to go for now: over the orders of the threats (up to four, soonest
+  /// first), the one that meets the most balls in time, each from where the last left the
+  /// arm; ties to the earlier first contact. With none in time, the least late point of
+  /// the first ball to arrive. The ball it went for last time keeps it with no time margin
+  /// (the arm is already on its way, faster than from rest), and so does its point while
+  /// that is still in time and the new one is not hold_time sooner. nullopt with no threats
+  /// or nothing in reach.
+  std::optional<Intercept> plan(std::span<const Threat> threats, const JointAngles& q_now, double t_now,
+                                InterceptRule rule);
+
+  /// Forgets the last choice.
+  void reset() { last_.reset(); }
+
+private:
+  std::optional<Intercept> pick(const std::vector<Intercept>& c, InterceptRule rule, double after) const;
+
+  PlannerConfig config_;
+  std::shared_ptr<const ReachModel> reach_;
+  double max_reach_ = 0.0; ///< Metres from the shoulder axis beyond which no ball centre is met.
+  std::optional<Intercept> last_;
+};
+
+} // namespace gk

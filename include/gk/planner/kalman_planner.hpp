@@ -1,0 +1,67 @@
+#pragma once
+/// planner.kind: kalman. Balls tracked with an EKF each (KalmanTracker), detections timed
+/// at mid-exposure so the camera's latency is compensated, paths predicted from the filter
+/// and met where InterceptPlanner says; the ready pose when nothing threatens.
+#include <memory>
+
+#include "gk/planner/intercept.hpp"
+#include "gk/planner/kalman_tracker.hpp"
+#include "gk/planner/planner.hpp"
+
+namespace gk {
+
+class KalmanPlanner final : public Planner {
+public:
+  /// Throws std::invalid_argument on bad settings or a ready pose the arm cannot take.
+  KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach);
+
+  Plan update(const DetectionFrame& frame, double now) override;
+  void armState(const JointAngles& q_present, double t) override;
+  void reset() override;
+  std::vector<TrackSummary> tracks() const override;
+
+  const KalmanTracker& tracker() const { return tracker_; }
+  /// The threats of the last update, as predicted then.
+  const std::vector<Threat>& threats() const { return threats_; }
+
+private:
+  PlannerConfig config_;
+  ArmConfig arm_;
+  KalmanTracker tracker_;
+  InterceptPlanner intercept_;
+  JointAngles q_arm_{};   ///< Radians, latest arm state (the ready pose until told).
+  JointAngles q_ready_{};
+  std::vector<Threat> threats_;
+  std::optional<Intercept> last_; ///< The intercept of the last update that had one.
+  std::vector<int> met_;          ///< Tracks met by the paddle and gone off their path since.
+};
+
+/// planner.kind: oracle. Knows every ball's true release and deceleration the moment it
+/// is released (onTruth) and plans with InterceptRule::SoonestArm: the save rate an arm
+/// with these servos can reach at all. Detections are ignored.
+class OraclePlanner final : public Planner {
+public:
+  OraclePlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach);
+
+  Plan update(const DetectionFrame& frame, double now) override;
+  void armState(const JointAngles& q_present, double t) override;
+  Plan onTruth(const BallTruth& ball, double now) override;
+  void reset() override;
+  std::vector<TrackSummary> tracks() const override;
+
+private:
+  /// Replans from the arm's present state: on each release and once a planned contact is past.
+  void replan(double now);
+  Plan current() const;
+
+  PlannerConfig config_;
+  InterceptPlanner intercept_;
+  JointAngles q_arm_{};
+  JointAngles q_ready_{};
+  Pose2 ready_;
+  std::vector<BallTruth> balls_;
+  std::vector<int> done_;            ///< Ball ids whose contact time has passed.
+  std::optional<Intercept> plan_;
+};
+
+} // namespace gk

@@ -1,0 +1,88 @@
+#include "gk/arm/reach.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "gk/arm/servo.hpp"
+
+namespace gk {
+namespace {
+
+/// Seconds the joint takes to go from rest at `start` to within `tolerance` of `goal`
+/// for good: the last time it was outside the band, found by running the servo model
+/// until it rests inside it.
+double simulateMove(const JointConfig& joint, double start, double goal, double tolerance) {
+  ServoMotion m(servoModelData(joint.model), joint);
+  m.reset(start);
+  m.command(0.0, goal);
+  // The goal as the servo holds it: clamped to the limits and to a whole tick.
+  constexpr double kDt = 0.5e-3;
+  constexpr double kMaxTime = 5.0;
+  double t = 0.0;
+  double last_outside = 0.0;
+  int resting = 0;
+  while (t < kMaxTime) {
+    m.step(t, kDt);
+    t += kDt;
+    const double err = std::abs(m.position() - goal);
+    if (err > tolerance) {
+      last_outside = t;
+      resting = 0;
+    } else if (std::abs(m.velocity()) < 0.05) {
+      // 20 ms at rest inside the band: the P controller will not take it out again.
+      if (++resting >= 40) break;
+    }
+  }
+  return last_outside;
+}
+
+} // namespace
+
+ReachModel::ReachModel(const ArmConfig& arm, double tolerance, double table_step)
+    : arm_(arm), tolerance_(tolerance), step_(table_step) {
+  if (!(tolerance > 0.0) || !(table_step > 0.0))
+    throw std::invalid_argument("ReachModel: tolerance (" + std::to_string(tolerance) + " rad) and table step (" +
+                                std::to_string(table_step) + " rad) must be positive");
+  const std::array<const JointConfig*, 3> joints{&arm_.shoulder, &arm_.elbow, &arm_.wrist};
+  for (std::size_t j = 0; j < 3; ++j) {
+    const JointConfig& jc = *joints[j];
+    const double lo = degToRad(jc.min_deg);
+    const double range = degToRad(jc.max_deg - jc.min_deg);
+    const auto n = static_cast<std::size_t>(std::ceil(range / step_)) + 1;
+    table_[j].resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double dq = std::min(range, static_cast<double>(k) * step_);
+      // From the lower limit upwards: the motion is symmetric and this keeps every travel in range.
+      table_[j][k] = simulateMove(jc, lo, lo + dq, tolerance_);
+    }
+    // Settling into the band can be a little faster for a longer move (it arrives with more
+    // speed); a planner needs times that never fall as the travel grows.
+    for (std::size_t k = 1; k < n; ++k) table_[j][k] = std::max(table_[j][k], table_[j][k - 1]);
+  }
+}
+
+double ReachModel::jointTime(int j, double dq) const {
+  const std::vector<double>& tab = table_[static_cast<std::size_t>(std::clamp(j, 0, 2))];
+  const double x = std::abs(dq) / step_;
+  if (!std::isfinite(x)) return tab.back();
+  const auto k = static_cast<std::size_t>(x);
+  if (k + 1 >= tab.size()) return tab.back();
+  const double f = x - static_cast<double>(k);
+  return tab[k] + f * (tab[k + 1] - tab[k]);
+}
+
+double ReachModel::moveTime(const JointAngles& from, const JointAngles& to) const {
+  double t = 0.0;
+  for (int j = 0; j < 3; ++j) t = std::max(t, jointTime(j, to[j] - from[j]));
+  return t;
+}
+
+std::optional<Reach> ReachModel::reach(const JointAngles& from, const Pose2& paddle) const {
+  const TargetSolution s = solvePaddleTarget(arm_, from, paddle);
+  if (s.code != ArmStatusCode::Moving) return std::nullopt;
+  return Reach{s.q, s.way, moveTime(from, s.q)};
+}
+
+} // namespace gk

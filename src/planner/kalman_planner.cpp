@@ -1,0 +1,180 @@
+#include "gk/planner/kalman_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gk {
+namespace {
+
+/// The ready pose's joint angles, as the controller takes it from all-zero angles.
+JointAngles readyJoints(const ArmConfig& arm) {
+  const Pose2 ready{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)};
+  const TargetSolution s = solvePaddleTarget(arm, JointAngles{}, ready);
+  if (s.code != ArmStatusCode::Moving)
+    throw std::invalid_argument("planner: the ready pose (arm.ready) is out of the arm's reach, limits or keep-out");
+  return s.q;
+}
+
+Plan readyPlan(const ArmConfig& arm) {
+  return Plan{PlanTarget{Pose2{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)}, 0, 0.0}};
+}
+
+/// Seconds past its contact time that the paddle waits for a ball it lost sight of.
+constexpr double kLostHold = 0.1;
+
+Plan planOf(const std::optional<Intercept>& x) {
+  if (!x) return {};
+  return Plan{PlanTarget{x->paddle, x->ball_id, x->t_ball}};
+}
+
+} // namespace
+
+KalmanPlanner::KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach)
+    : config_(config), arm_(arm), tracker_(config.tracker, config.filter), intercept_(config, std::move(reach)),
+      q_arm_(readyJoints(arm)), q_ready_(q_arm_) {}
+
+void KalmanPlanner::armState(const JointAngles& q_present, double /*t*/) { q_arm_ = q_present; }
+
+void KalmanPlanner::reset() {
+  tracker_.reset();
+  intercept_.reset();
+  threats_.clear();
+  last_.reset();
+  met_.clear();
+  q_arm_ = q_ready_;
+}
+
+Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
+  tracker_.update(frame, now);
+  // The ball met last: once its contact time is past with no detection on its old path
+  // since (it bounced off, and its new path starts a new track), it is dealt with.
+  if (last_ && now > last_->t_ball) {
+    for (const FilteredBall& b : tracker_.balls())
+      if (b.id == last_->ball_id && b.filter && b.filter->time() <= last_->t_ball &&
+          std::find(met_.begin(), met_.end(), b.id) == met_.end())
+        met_.push_back(b.id);
+  }
+  std::erase_if(met_, [&](int id) {
+    return std::none_of(tracker_.balls().begin(), tracker_.balls().end(), [&](const FilteredBall& b) { return b.id == id; });
+  });
+  threats_.clear();
+  for (const FilteredBall& b : tracker_.balls()) {
+    if (!tracker_.confirmed(b)) continue;
+    if (std::find(met_.begin(), met_.end(), b.id) != met_.end()) continue;
+    // Two standard deviations off its deceleration: a slow ball that may just reach the
+    // line counts, and the paddle is in place for the ball arriving as soon as it may.
+    RollingBall path = b.filter->ball();
+    const double decel_sigma = std::sqrt(std::max(0.0, b.filter->covariance()(4, 4)));
+    path.decel = std::max(0.0, path.decel - 2.0 * decel_sigma);
+    if (!intercept_.threatens(path)) continue;
+    threats_.push_back(Threat{b.id, path, b.p_first});
+  }
+  if (threats_.empty()) {
+    // A ball lost while the paddle waits for it (hidden behind the arm, as the camera
+    // behind the goal sees it near the paddle) is still coming: hold until it is due.
+    if (last_ && now <= last_->t_ball + kLostHold &&
+        std::find(met_.begin(), met_.end(), last_->ball_id) == met_.end()) {
+      const auto& balls = tracker_.balls();
+      const bool gone = std::none_of(balls.begin(), balls.end(), [&](const FilteredBall& b) {
+        return b.id == last_->ball_id && tracker_.confirmed(b);
+      });
+      if (gone) return planOf(last_);
+    }
+    last_.reset();
+    intercept_.reset();
+    return readyPlan(arm_);
+  }
+  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, InterceptRule::EarliestBall);
+  last_ = x;
+  if (!x) return readyPlan(arm_);
+  return planOf(x);
+}
+
+std::vector<TrackSummary> KalmanPlanner::tracks() const {
+  std::vector<TrackSummary> out;
+  for (const FilteredBall& b : tracker_.balls()) {
+    TrackSummary s;
+    s.id = b.id;
+    s.color = b.color;
+    s.odds = b.odds;
+    s.confirmed = tracker_.confirmed(b);
+    s.t = b.t_last;
+    s.p = b.p_last;
+    if (b.filter) {
+      s.t = b.filter->time();
+      s.p = b.filter->position();
+      s.v = b.filter->velocity();
+      s.decel = b.filter->decel();
+      s.goal_line_y = b.filter->ball().goalLineY();
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+OraclePlanner::OraclePlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach)
+    : config_(config), intercept_(config, std::move(reach)), q_arm_(readyJoints(arm)), q_ready_(q_arm_),
+      ready_{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)} {}
+
+void OraclePlanner::armState(const JointAngles& q_present, double /*t*/) { q_arm_ = q_present; }
+
+void OraclePlanner::reset() {
+  balls_.clear();
+  done_.clear();
+  plan_.reset();
+  intercept_.reset();
+  q_arm_ = q_ready_;
+}
+
+void OraclePlanner::replan(double now) {
+  std::vector<Threat> threats;
+  for (const BallTruth& b : balls_) {
+    if (std::find(done_.begin(), done_.end(), b.id) != done_.end()) continue;
+    if (!intercept_.threatens(b.path)) continue;
+    // A ball whose path has already crossed the line is past saving.
+    const std::optional<double> t_line = b.path.timeAtX(0.0);
+    if (t_line && *t_line < now) continue;
+    threats.push_back(Threat{b.id, b.path, b.path.p0});
+  }
+  plan_ = intercept_.plan(threats, q_arm_, now, InterceptRule::SoonestArm);
+}
+
+Plan OraclePlanner::current() const {
+  if (!plan_) return Plan{PlanTarget{ready_, 0, 0.0}};
+  return planOf(plan_);
+}
+
+Plan OraclePlanner::onTruth(const BallTruth& ball, double now) {
+  balls_.push_back(ball);
+  replan(now);
+  return current();
+}
+
+Plan OraclePlanner::update(const DetectionFrame& /*frame*/, double now) {
+  // Once the planned contact is past, that ball is dealt with (or lost): the next one.
+  if (plan_ && now > plan_->t_ball + 0.02) {
+    done_.push_back(plan_->ball_id);
+    replan(now);
+  }
+  return current();
+}
+
+std::vector<TrackSummary> OraclePlanner::tracks() const {
+  std::vector<TrackSummary> out;
+  for (const BallTruth& b : balls_) {
+    TrackSummary s;
+    s.id = b.id;
+    s.color = b.color;
+    s.confirmed = true;
+    s.t = b.path.t0;
+    s.p = b.path.p0;
+    s.v = b.path.v0;
+    s.decel = b.path.decel;
+    s.goal_line_y = b.path.goalLineY();
+    out.push_back(s);
+  }
+  return out;
+}
+
+} // namespace gk
