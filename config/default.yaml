@@ -124,7 +124,7 @@ planner:
   filter:
     decel_prior: 0.35  # m/s^2, prior mean of the rolling deceleration
     decel_prior_sigma: 0.15  # m/s^2, prior standard deviation of it
-    accel_noise: 0.02  # m^2/s^3, white acceleration noise density
+    accel_noise: 0.001  # m^2/s^3, white acceleration noise density
     decel_noise: 0.01  # m^2/s^5, random walk density of the deceleration
     fallback_sigma: 0.01  # m, detection sigma when it carries no covariance
     gate_chi2: 13.8  # squared Mahalanobis gate of a detection (2 dof)
@@ -145,7 +145,7 @@ planner:
 
   # kalman and oracle: where a blocked ball is sent
   rebound:
-    mode: thrower  # block, thrower, away or point
+    mode: away  # block, thrower, away or point
     x: 1.5  # m, world frame, rebound target for mode point
     y: 0.0  # m, world frame, rebound target for mode point
     max_angle_deg: 30.0  # degrees the paddle may turn from facing the ball

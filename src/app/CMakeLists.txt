@@ -1,4 +1,5 @@
-add_executable(goalkeeper main.cpp sim_command.cpp bench_vision.cpp servo_command.cpp)
+add_executable(goalkeeper main.cpp sim_command.cpp bench_vision.cpp bench_planner.cpp eval_prediction.cpp
+               servo_command.cpp)
 target_include_directories(goalkeeper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel CLI11::CLI11 spdlog::spdlog fmt::fmt)
 # The report's PCL/OpenCV pipeline for `bench vision`, where it was built (GK_HAVE_REFERENCE).
@@ -33,4 +34,9 @@ for key in "$@"; do grep -q "\"$key\":" "$out" || { echo "bench vision JSON lack
 if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$out"; fi
 ]] $<TARGET_FILE:goalkeeper> ${bench_keys})
   set_tests_properties(bench_vision_smoke PROPERTIES TIMEOUT 120)
+
+  # `bench planner` runs and writes the JSON the issue asks for; `eval-prediction` scores a
+  # generated track and names a malformed one by file and line.
+  add_test(NAME bench_planner_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/planner_cli_test.sh $<TARGET_FILE:goalkeeper>)
+  set_tests_properties(bench_planner_smoke PROPERTIES TIMEOUT 300)
 endif()

@@ -39,4 +39,25 @@ struct BenchVisionOptions {
 /// `goalkeeper bench vision`: BallDetector against the report's PCL/OpenCV pipeline.
 int runBenchVision(const BenchVisionOptions& options);
 
+struct BenchPlannerOptions {
+  ConfigOptions config;
+  int shots = 1000;
+  int seed = -1;                   ///< -1: the configuration's sim.seed.
+  int jobs = 1;
+  std::string json_path;
+};
+
+/// `goalkeeper bench planner`: seed, kalman and oracle on the same shots; prediction error.
+int runBenchPlanner(const BenchPlannerOptions& options);
+
+struct EvalPredictionOptions {
+  ConfigOptions config;
+  std::string track_path;          ///< CSV: t, x, y[, z] in seconds and metres, frame W.
+  std::vector<double> horizons{0.1, 0.2, 0.3, 0.5}; ///< Seconds ahead.
+  std::string json_path;
+};
+
+/// `goalkeeper eval-prediction`: a recorded track through each predictor.
+int runEvalPrediction(const EvalPredictionOptions& options);
+
 } // namespace gk::app

@@ -76,6 +76,25 @@ int main(int argc, char** argv) {
   bench_vision_cmd->add_option("--seed", bench_vision.seed, "random seed (default: the configuration's sim.seed)");
   bench_vision_cmd->add_option("--json", bench_vision.json_path, "also write the results as JSON to this file");
 
+  gk::app::BenchPlannerOptions bench_planner;
+  CLI::App* bench_planner_cmd = bench_cmd->add_subcommand(
+      "planner", "save rates of the seed, kalman and oracle planners on the same shots, and prediction error");
+  addConfigOptions(bench_planner_cmd, bench_planner.config);
+  bench_planner_cmd->add_option("--shots", bench_planner.shots, "shots per planner")->capture_default_str();
+  bench_planner_cmd->add_option("--seed", bench_planner.seed, "random seed (default: the configuration's sim.seed)");
+  bench_planner_cmd->add_option("--jobs", bench_planner.jobs, "worker threads; results do not depend on it")
+      ->capture_default_str();
+  bench_planner_cmd->add_option("--json", bench_planner.json_path, "also write the results as JSON to this file");
+
+  gk::app::EvalPredictionOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval-prediction", "replay a recorded ball track through each predictor and print its error at several horizons");
+  addConfigOptions(eval_cmd, eval.config);
+  eval_cmd->add_option("--track", eval.track_path, "CSV with columns t, x, y and optionally z (s, m, world frame)")
+      ->required();
+  eval_cmd->add_option("--horizons", eval.horizons, "seconds ahead to score (repeatable)")->capture_default_str();
+  eval_cmd->add_option("--json", eval.json_path, "also write the results as JSON to this file");
+
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
@@ -90,5 +109,7 @@ int main(int argc, char** argv) {
   if (defaults_cmd->parsed()) return configCommand(cfg, true);
   if (show_cmd->parsed()) return configCommand(cfg, false);
   if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
+  if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
+  if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
   return gk::app::kExitUsage;
 }

@@ -1,5 +1,6 @@
 #include "gk/sim/match.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -12,7 +13,10 @@
 
 #include "gk/arm/controller.hpp"
 #include "gk/planner/intercept.hpp"
+#include "gk/planner/kalman_tracker.hpp"
 #include "gk/planner/planner.hpp"
+#include "gk/planner/seed_planner.hpp"
+#include "gk/planner/tracker.hpp"
 #include "gk/sim/camera_model.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/drivers/dynamixel/emulated_arm_bus.hpp"
@@ -323,6 +327,78 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
     result.balls.push_back(o);
   }
   return result;
+}
+
+} // namespace gk
+
+namespace gk {
+
+PredictionTrace MatchRunner::tracePrediction(int index) const {
+  const Config& c = config_;
+  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index);
+  PredictionTrace trace;
+  trace.release = shot.balls.front();
+  const BallColor color = trace.release.color;
+  World world(c.sim, c.arm, false);
+  std::vector<CameraSlot> cameras = makeCameras(c, index);
+  Tracker seed(c.planner.tracker);
+  KalmanTracker kalman(c.planner.tracker, c.planner.filter);
+  std::map<std::tuple<double, std::size_t, std::int64_t>, DetectionFrame> in_flight;
+  Clock clock{c.sim.physics_dt};
+  std::size_t released = 0;
+  constexpr double kEps = 1e-9;
+  while (clock.now() < c.sim.shots.max_duration) {
+    const double t = clock.now();
+    releaseDue(world, shot, released, t);
+    while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + kEps) {
+      const DetectionFrame& frame = in_flight.begin()->second;
+      seed.update(frame);
+      kalman.update(frame, t);
+      PredictionTrace::Sample sample;
+      sample.t = t;
+      // The confirmed track of the ball's colour seen most often.
+      int best_hits = 0;
+      for (const TrackSummary& s : seedTracks(seed)) {
+        const auto it = std::find_if(seed.balls().begin(), seed.balls().end(), [&](const TrackedBall& b) { return b.id == s.id; });
+        if (s.color == color && s.confirmed && it->hits > best_hits) {
+          best_hits = it->hits;
+          sample.y_seed = s.goal_line_y;
+        }
+      }
+      best_hits = 0;
+      for (const FilteredBall& b : kalman.balls()) {
+        if (b.color == color && kalman.confirmed(b) && b.hits > best_hits) {
+          best_hits = b.hits;
+          sample.y_kalman = b.filter->ball().goalLineY();
+        }
+      }
+      trace.samples.push_back(sample);
+      in_flight.erase(in_flight.begin());
+    }
+    const Vec2 before = world.balls().empty() ? Vec2(0.0, 0.0) : world.balls().front().p;
+    world.step(clock.dt);
+    ++clock.step;
+    if (!trace.crossed && !world.balls().empty()) {
+      const BallState& b = world.balls().front();
+      if ((b.fate == BallFate::Goal || b.fate == BallFate::Wide) && before.x() > 0.0) {
+        const double f = before.x() / (before.x() - b.p.x());
+        trace.crossed = true;
+        trace.t_cross = clock.now() - clock.dt * (1.0 - f);
+        trace.y_cross = before.y() + f * (b.p.y() - before.y());
+      }
+    }
+    const double t_after = clock.now();
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      CameraSlot& cam = cameras[k];
+      if (t_after + kEps < cam.t_next_frame) continue;
+      const std::int64_t n = cam.frame_number++;
+      cam.t_next_frame += cam.period;
+      Scene scene{&world.balls(), {}, c.sim.ball.radius};
+      in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
+    }
+    if (trace.crossed || (released == shot.balls.size() && world.allSettled())) break;
+  }
+  return trace;
 }
 
 } // namespace gk

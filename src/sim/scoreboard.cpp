@@ -115,11 +115,13 @@ std::string Scoreboard::shotLine(const ShotResult& shot) {
   return line;
 }
 
+std::string Scoreboard::bandJson(const BandScore& b) {
+  return fmt::format(R"({{"min_speed": {:.1f}, "max_speed": {:.1f}, "balls": {}, "on_target": {}, "saves": {}, "save_rate": {:.6f}}})",
+                     b.min_speed, b.max_speed, b.balls, b.on_target, b.saves, b.saveRate());
+}
+
 std::string Scoreboard::json(const Config& config) const {
-  auto band = [](const BandScore& b) {
-    return fmt::format(R"({{"min_speed": {:.1f}, "max_speed": {:.1f}, "balls": {}, "on_target": {}, "saves": {}, "save_rate": {:.6f}}})",
-                       b.min_speed, b.max_speed, b.balls, b.on_target, b.saves, b.saveRate());
-  };
+  const auto band = &Scoreboard::bandJson;
   std::string s = "{\n";
   s += fmt::format("  \"seed\": {},\n  \"shots\": {},\n  \"balls\": {},\n", config.sim.seed, shots_, total_.balls);
   s += fmt::format("  \"on_target\": {},\n  \"saves\": {},\n  \"goals\": {},\n  \"deflected_in\": {},\n",

@@ -34,7 +34,7 @@ struct FilterConfig {
   double decel_prior_sigma = 0.15;  ///< m/s^2, standard deviation of that prior.
   /// m^2/s^3: spectral density of white acceleration noise (felt seams, bumps, the model's
   /// own error); the velocity's random walk.
-  double accel_noise = 0.02;
+  double accel_noise = 0.001;
   /// m^2/s^5: spectral density of the deceleration's random walk.
   double decel_noise = 0.01;
   /// Metres: position standard deviation assumed for a detection that carries no covariance.
@@ -106,7 +106,7 @@ inline constexpr Choice<ReboundMode> kReboundModeChoices[] = {{"block", ReboundM
                                                               {"point", ReboundMode::Point}};
 
 struct ReboundConfig {
-  ReboundMode mode = ReboundMode::Thrower;
+  ReboundMode mode = ReboundMode::Away;
   double x = 1.5;               ///< Metres, frame W: the target with mode point.
   double y = 0.0;               ///< Metres, frame W.
   /// Degrees the paddle may turn from facing the ball: more aims wider but narrows the

@@ -48,6 +48,21 @@ struct ShotResult {
   ShotStats stats;
 };
 
+/// What the report's least-squares line and the Kalman filter predicted, frame by frame,
+/// for where a ball would cross the goal line, and where it did (MatchRunner::tracePrediction).
+struct PredictionTrace {
+  struct Sample {
+    double t = 0.0;                  ///< Seconds: the frame reached the planner.
+    std::optional<double> y_seed;    ///< Metres: the seed tracker's line at x = 0.
+    std::optional<double> y_kalman;  ///< Metres: the filter's path at x = 0.
+  };
+  BallRelease release;
+  bool crossed = false;   ///< The ball reached the goal line (x = 0) within the shot.
+  double t_cross = 0.0;   ///< Seconds.
+  double y_cross = 0.0;   ///< Metres, where its centre crossed.
+  std::vector<Sample> samples;
+};
+
 class MatchRunner {
 public:
   /// Throws ConfigError / std::invalid_argument on settings no shot can run with
@@ -63,6 +78,11 @@ public:
   /// with it, whichever is later, and an exposure that finds its thread still busy is
   /// dropped, as a real camera pipeline does. Not deterministic (it depends on the machine).
   ShotResult runShotRealTime(int index) const;
+
+  /// Shot `index` without a keeper (so no arm hides the ball), its camera frames fed to
+  /// the seed's tracker and to the Kalman tracker: each one's goal-line prediction for the
+  /// shot's first ball after every frame. Deterministic.
+  PredictionTrace tracePrediction(int index) const;
 
   const Config& config() const { return config_; }
 

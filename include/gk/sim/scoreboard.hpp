@@ -49,6 +49,10 @@ public:
   /// Deterministic: the same shots give the same bytes.
   std::string json(const Config& config) const;
 
+  /// One band as the JSON object `json` lists in "bands".
+  static std::string bandJson(const BandScore& b);
+  const BandScore& total() const { return total_; }
+
   /// One line describing a finished shot, for the per-shot log.
   static std::string shotLine(const ShotResult& shot);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gk/sim/scoreboard.hpp"
+#include "gk/common/geometry.hpp"
 
 namespace gk {
 namespace {
@@ -42,6 +43,7 @@ TEST(Match, ShotsIndependent) {
 // End to end on the report's system: slow on-target shots are saved, the planner sees every shot, nothing hangs.
 TEST(Match, SeedPlannerSavesSlowShots) {
   Config c;
+  c.planner.kind = PlannerKind::Seed;
   c.sim.shots.speed_min = 1.2;
   c.sim.shots.speed_max = 1.5;
   MatchRunner runner(c);
@@ -54,6 +56,54 @@ TEST(Match, SeedPlannerSavesSlowShots) {
   }
   ASSERT_GT(board.onTarget(), 5);
   EXPECT_GE(board.saveRate(), 0.85);
+}
+
+// Every planner kind is deterministic on its own: the oracle's truth path and the
+// kalman planner's filters included.
+TEST(Match, DeterministicEveryPlanner) {
+  for (const PlannerKind kind : {PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle}) {
+    Config c;
+    c.planner.kind = kind;
+    c.sim.shots.balls_per_shot = 2;
+    EXPECT_EQ(runMatch(c, 6), runMatch(c, 6)) << choiceName(kPlannerKindChoices, kind);
+  }
+}
+
+// On the same fast shots (3-4 m/s) the kalman planner saves at least as many as the
+// report's planner, and the oracle, which knows each release, nearly all of them.
+TEST(Match, KalmanBeatsSeedOnFastShots) {
+  Config c;
+  c.sim.shots.speed_min = 3.0;
+  c.sim.shots.speed_max = 4.0;
+  int saves[3] = {0, 0, 0};
+  int on_target = 0;
+  const PlannerKind kinds[] = {PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle};
+  for (int k = 0; k < 3; ++k) {
+    c.planner.kind = kinds[k];
+    MatchRunner runner(c);
+    Scoreboard board;
+    for (int i = 0; i < 40; ++i) board.add(runner.runShot(i));
+    saves[k] = board.saves();
+    on_target = board.onTarget();
+  }
+  ASSERT_GT(on_target, 30);
+  EXPECT_GE(saves[1], saves[0]) << "kalman " << saves[1] << ", seed " << saves[0];
+  EXPECT_GE(saves[2], on_target - 1) << "oracle " << saves[2] << " of " << on_target;
+}
+
+// Rebound aim "away": balls the arm blocked leave the paddle away from the goal, most
+// within 20 degrees of straight away from its centre, and the outcome records where.
+TEST(Match, ReboundGoesAway) {
+  Config c;
+  c.planner.rebound.mode = ReboundMode::Away;
+  MatchRunner runner(c);
+  Scoreboard board;
+  for (int i = 0; i < 40; ++i) board.add(runner.runShot(i));
+  const ReboundSummary r = board.rebounds();
+  ASSERT_GT(r.aimed, 25);
+  EXPECT_EQ(r.kept_out, r.blocked);
+  EXPECT_GE(r.within_20deg, r.aimed * 3 / 4);
+  EXPECT_LT(r.median_aim_error, degToRad(20.0));
 }
 
 // With nobody in goal every on-target ball scores: on_target is decided by the unguarded run.

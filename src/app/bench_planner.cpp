@@ -1,0 +1,182 @@
+// `goalkeeper bench planner`: the seed, kalman and oracle planners on the same seeded
+// shots, and how well the seed's line and the filter predict the goal-line crossing.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "gk/config/config.hpp"
+#include "gk/sim/match.hpp"
+#include "gk/sim/scoreboard.hpp"
+#include "parallel.hpp"
+
+namespace gk::app {
+namespace {
+
+constexpr std::array<PlannerKind, 3> kKinds{PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle};
+constexpr std::array<int, 3> kHorizonsMs{300, 200, 100};
+
+struct ErrorStats {
+  int n = 0;
+  double rms_mm = 0.0;
+  double median_mm = 0.0;
+  double p90_mm = 0.0;
+};
+
+ErrorStats stats(std::vector<double> e_m) {
+  ErrorStats s;
+  s.n = static_cast<int>(e_m.size());
+  if (e_m.empty()) return s;
+  double sum = 0.0;
+  for (const double e : e_m) sum += e * e;
+  s.rms_mm = 1000.0 * std::sqrt(sum / static_cast<double>(e_m.size()));
+  std::sort(e_m.begin(), e_m.end());
+  const auto at = [&](double q) { return 1000.0 * e_m[static_cast<std::size_t>(q * static_cast<double>(e_m.size() - 1))]; };
+  s.median_mm = at(0.5);
+  s.p90_mm = at(0.9);
+  return s;
+}
+
+std::string pct(const BandScore& b) { return b.on_target > 0 ? fmt::format("{:.1f}", 100.0 * b.saveRate()) : "-"; }
+
+std::string gap(const BandScore& b, const BandScore& oracle) {
+  if (b.on_target == 0 || oracle.on_target == 0) return "-";
+  return fmt::format("{:+.1f}", 100.0 * (b.saveRate() - oracle.saveRate()));
+}
+
+} // namespace
+
+int runBenchPlanner(const BenchPlannerOptions& options) {
+  Config config;
+  std::vector<std::string> sets = options.config.sets;
+  if (options.seed >= 0) sets.push_back("sim.seed=" + std::to_string(options.seed));
+  try {
+    config = loadConfig(options.config.path, sets);
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  }
+  if (options.shots < 1) {
+    spdlog::error("--shots: {} is not a positive number of shots", options.shots);
+    return kExitUsage;
+  }
+  const int n = options.shots;
+  std::array<Scoreboard, 3> boards;
+  std::array<double, 3> seconds{};
+  std::vector<PredictionTrace> traces;
+  try {
+    for (std::size_t k = 0; k < kKinds.size(); ++k) {
+      Config c = config;
+      c.planner.kind = kKinds[k];
+      const MatchRunner runner(c);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const ShotResult& r : parallelMap(n, options.jobs, [&](int i) { return runner.runShot(i); })) boards[k].add(r);
+      seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    const MatchRunner runner(config);
+    traces = parallelMap(n, options.jobs, [&](int i) { return runner.tracePrediction(i); });
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("bench planner: {}", e.what());
+    return kExitFailure;
+  }
+
+  // Prediction error: the last prediction each had when the ball was h before the line.
+  // Only balls both predict at that moment, so the two are compared on the same balls.
+  std::array<std::vector<double>, 3> err_seed;
+  std::array<std::vector<double>, 3> err_kalman;
+  for (const PredictionTrace& tr : traces) {
+    if (!tr.crossed) continue;
+    for (std::size_t h = 0; h < kHorizonsMs.size(); ++h) {
+      const double t_h = tr.t_cross - kHorizonsMs[h] / 1000.0;
+      const PredictionTrace::Sample* last = nullptr;
+      for (const PredictionTrace::Sample& s : tr.samples)
+        if (s.t <= t_h + 1e-9) last = &s;
+      if (!last || !last->y_seed || !last->y_kalman) continue;
+      err_seed[h].push_back(std::abs(*last->y_seed - tr.y_cross));
+      err_kalman[h].push_back(std::abs(*last->y_kalman - tr.y_cross));
+    }
+  }
+
+  const Scoreboard& oracle = boards[2];
+  std::string out = fmt::format("bench planner: {} shots, seed {}, {} camera, sensor {}\n\n", n, config.sim.seed,
+                                config.camera.name, choiceName(kSensorKindChoices, config.sim.sensor));
+  out += "save rate, % of balls on target   seed  kalman  oracle   kalman-oracle  seed-oracle (points)\n";
+  for (std::size_t b = 0; b <= oracle.bands().size(); ++b) {
+    const bool all = b == oracle.bands().size();
+    const auto band = [&](const Scoreboard& s) -> const BandScore& { return all ? s.total() : s.bands()[b]; };
+    const std::string name =
+        all ? "all" : fmt::format("{:.1f}-{:.1f} m/s", band(oracle).min_speed, band(oracle).max_speed);
+    out += fmt::format("{:<14} ({:>4} on target)       {:>6} {:>7} {:>7}   {:>13}  {:>11}\n", name,
+                       band(oracle).on_target, pct(band(boards[0])), pct(band(boards[1])), pct(band(oracle)),
+                       gap(band(boards[1]), band(oracle)), gap(band(boards[0]), band(oracle)));
+  }
+  out += fmt::format("wall time, s                            {:>6.1f} {:>7.1f} {:>7.1f}\n\n", seconds[0], seconds[1],
+                     seconds[2]);
+  out += "goal-line crossing error, mm (balls that reached the line, both predicting)\n";
+  out += "before crossing   balls   seed rms  median    kalman rms  median   kalman/seed (rms)\n";
+  std::array<ErrorStats, 3> es;
+  std::array<ErrorStats, 3> ek;
+  for (std::size_t h = 0; h < kHorizonsMs.size(); ++h) {
+    es[h] = stats(err_seed[h]);
+    ek[h] = stats(err_kalman[h]);
+    out += fmt::format("{:>6} ms       {:>7}   {:>8.1f} {:>7.1f}    {:>10.1f} {:>7.1f}   {:>17}\n", kHorizonsMs[h],
+                       es[h].n, es[h].rms_mm, es[h].median_mm, ek[h].rms_mm, ek[h].median_mm,
+                       es[h].rms_mm > 0.0 ? fmt::format("{:.2f}", ek[h].rms_mm / es[h].rms_mm) : "-");
+  }
+  std::fputs(out.c_str(), stdout);
+
+  if (!options.json_path.empty()) {
+    std::string j = "{\n";
+    j += fmt::format("  \"shots\": {},\n  \"seed\": {},\n  \"sensor\": \"{}\",\n", n, config.sim.seed,
+                     choiceName(kSensorKindChoices, config.sim.sensor));
+    j += "  \"planners\": {\n";
+    for (std::size_t k = 0; k < kKinds.size(); ++k) {
+      const Scoreboard& s = boards[k];
+      j += fmt::format("    \"{}\": {{\"save_rate\": {:.6f}, \"on_target\": {}, \"saves\": {}, \"wall_time_s\": {:.3f}, \"bands\": [",
+                       choiceName(kPlannerKindChoices, kKinds[k]), s.saveRate(), s.onTarget(), s.saves(), seconds[k]);
+      for (std::size_t b = 0; b < s.bands().size(); ++b) j += (b ? ", " : "") + Scoreboard::bandJson(s.bands()[b]);
+      j += "]";
+      if (kKinds[k] != PlannerKind::Oracle) {
+        j += ", \"gap_to_oracle_points\": [";
+        for (std::size_t b = 0; b < s.bands().size(); ++b)
+          j += fmt::format("{}{:.3f}", b ? ", " : "", 100.0 * (s.bands()[b].saveRate() - oracle.bands()[b].saveRate()));
+        j += "]";
+      }
+      j += k + 1 < kKinds.size() ? "},\n" : "}\n";
+    }
+    j += "  },\n";
+    const auto errors = [&](const std::array<ErrorStats, 3>& e, auto field) {
+      std::string o = "{";
+      for (std::size_t h = 0; h < kHorizonsMs.size(); ++h)
+        o += fmt::format("{}\"{}\": {:.3f}", h ? ", " : "", kHorizonsMs[h], field(e[h]));
+      return o + "}";
+    };
+    const auto rms = [](const ErrorStats& e) { return e.rms_mm; };
+    const auto median = [](const ErrorStats& e) { return e.median_mm; };
+    const auto count = [](const ErrorStats& e) { return static_cast<double>(e.n); };
+    j += fmt::format("  \"prediction_error_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, rms), errors(ek, rms));
+    j += fmt::format("  \"prediction_median_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, median),
+                     errors(ek, median));
+    j += fmt::format("  \"prediction_balls\": {}\n", errors(es, count));
+    j += "}\n";
+    std::ofstream f(options.json_path, std::ios::binary);
+    f << j;
+    if (!f) {
+      spdlog::error("--json {}: cannot write the file", options.json_path);
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+} // namespace gk::app

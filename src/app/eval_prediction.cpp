@@ -1,0 +1,194 @@
+// `goalkeeper eval-prediction --track FILE.csv`: a recorded ball track through the seed's
+// least-squares line and through the Kalman filter, scored at several horizons.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "gk/config/config.hpp"
+#include "gk/planner/kalman_tracker.hpp"
+#include "gk/planner/tracker.hpp"
+
+namespace gk::app {
+namespace {
+
+struct TrackRow {
+  double t = 0.0;
+  Vec3 p{0.0, 0.0, 0.0};
+};
+
+/// Parses "t,x,y[,z]" rows (a header line of names is allowed first; blank lines and
+/// lines starting with # are skipped). Throws std::runtime_error naming file:line.
+std::vector<TrackRow> readTrack(const std::string& path, double default_z) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the file");
+  std::vector<TrackRow> rows;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    const auto where = [&] { return fmt::format("{}:{}", path, number); };
+    std::vector<double> v;
+    bool numeric = true;
+    for (const std::string& c : cells) {
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(c, &used));
+        if (c.find_first_not_of(" \t", used) != std::string::npos) numeric = false;
+      } catch (const std::exception&) {
+        numeric = false;
+      }
+    }
+    if (!numeric) {
+      if (rows.empty() && number == static_cast<int>(1)) continue;  // the header
+      throw std::runtime_error(where() + ": '" + line + "' is not numbers t, x, y[, z]");
+    }
+    if (v.size() < 3 || v.size() > 4)
+      throw std::runtime_error(where() + ": " + std::to_string(v.size()) + " columns, expected t, x, y and optionally z");
+    for (const double x : v)
+      if (!std::isfinite(x)) throw std::runtime_error(where() + ": a value is not finite");
+    TrackRow r{v[0], Vec3(v[1], v[2], v.size() == 4 ? v[3] : default_z)};
+    if (!rows.empty() && !(r.t > rows.back().t))
+      throw std::runtime_error(where() + fmt::format(": t = {} s does not follow {} s", r.t, rows.back().t));
+    rows.push_back(r);
+  }
+  if (rows.size() < 3) throw std::runtime_error(path + ": " + std::to_string(rows.size()) + " samples, need at least 3");
+  return rows;
+}
+
+/// The recorded position at time t, linear between samples; nullopt outside the record.
+std::optional<Vec2> recordedAt(const std::vector<TrackRow>& rows, double t) {
+  if (t < rows.front().t || t > rows.back().t) return std::nullopt;
+  const auto it = std::lower_bound(rows.begin(), rows.end(), t, [](const TrackRow& r, double x) { return r.t < x; });
+  if (it == rows.begin()) return rows.front().p.head<2>();
+  const TrackRow& b = *it;
+  const TrackRow& a = *(it - 1);
+  const double f = (t - a.t) / (b.t - a.t);
+  return Vec2(a.p.head<2>() + f * (b.p.head<2>() - a.p.head<2>()));
+}
+
+/// The report's prediction: along its least-squares line at its mean speed.
+std::optional<Vec2> seedPredict(const Tracker& tracker, double t) {
+  const TrackedBall* best = nullptr;
+  for (const TrackedBall& b : tracker.balls())
+    if (tracker.confirmed(b) && b.best_fit_line && (!best || b.hits > best->hits)) best = &b;
+  if (!best) return std::nullopt;
+  Line2 line = *best->best_fit_line;
+  double speed = best->velocity.dot(line.direction);
+  if (speed < 0.0) {
+    line.direction = -line.direction;
+    speed = -speed;
+  }
+  return Vec2(line.project(best->coordinate) + line.direction * speed * (t - best->t_coordinate));
+}
+
+std::optional<Vec2> kalmanPredict(const KalmanTracker& tracker, double t) {
+  const FilteredBall* best = nullptr;
+  for (const FilteredBall& b : tracker.balls())
+    if (tracker.confirmed(b) && (!best || b.hits > best->hits)) best = &b;
+  if (!best) return std::nullopt;
+  return best->filter->ball().position(t);
+}
+
+double rms(const std::vector<double>& e) {
+  if (e.empty()) return 0.0;
+  double s = 0.0;
+  for (const double x : e) s += x * x;
+  return std::sqrt(s / static_cast<double>(e.size()));
+}
+
+} // namespace
+
+int runEvalPrediction(const EvalPredictionOptions& options) {
+  Config config;
+  try {
+    config = loadConfig(options.config.path, options.config.sets);
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  }
+  for (const double h : options.horizons) {
+    if (!(h > 0.0) || !std::isfinite(h)) {
+      spdlog::error("--horizons: {} s is not a positive horizon", h);
+      return kExitUsage;
+    }
+  }
+  std::vector<TrackRow> rows;
+  try {
+    rows = readTrack(options.track_path, config.planner.intercept.ball_radius);
+  } catch (const std::exception& e) {
+    spdlog::error("--track {}", e.what());
+    return kExitUsage;
+  }
+  Tracker seed(config.planner.tracker);
+  KalmanTracker kalman(config.planner.tracker, config.planner.filter);
+  const std::size_t nh = options.horizons.size();
+  std::vector<std::vector<double>> err_seed(nh);
+  std::vector<std::vector<double>> err_kalman(nh);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    DetectionFrame frame;
+    frame.camera = "track";
+    frame.frame_number = static_cast<std::int64_t>(i);
+    frame.t_exposure = rows[i].t;
+    Detection d;
+    d.p_W = rows[i].p;
+    frame.balls.push_back(d);
+    seed.update(frame);
+    kalman.update(frame, rows[i].t);
+    for (std::size_t h = 0; h < nh; ++h) {
+      const double t = rows[i].t + options.horizons[h];
+      const std::optional<Vec2> truth = recordedAt(rows, t);
+      const std::optional<Vec2> ps = seedPredict(seed, t);
+      const std::optional<Vec2> pk = kalmanPredict(kalman, t);
+      // Scored only where both predict, so they are compared on the same moments.
+      if (!truth || !ps || !pk) continue;
+      err_seed[h].push_back((*ps - *truth).norm());
+      err_kalman[h].push_back((*pk - *truth).norm());
+    }
+  }
+  std::string out = fmt::format("{}: {} samples over {:.2f} s\n", options.track_path, rows.size(),
+                                rows.back().t - rows.front().t);
+  out += "horizon   scored   seed rms, mm   kalman rms, mm   kalman/seed\n";
+  for (std::size_t h = 0; h < nh; ++h) {
+    const double s = 1000.0 * rms(err_seed[h]);
+    const double k = 1000.0 * rms(err_kalman[h]);
+    out += fmt::format("{:>5.0f} ms  {:>7}   {:>12.1f}   {:>14.1f}   {:>11}\n", 1000.0 * options.horizons[h],
+                       err_seed[h].size(), s, k, s > 0.0 ? fmt::format("{:.2f}", k / s) : "-");
+  }
+  std::fputs(out.c_str(), stdout);
+  if (!options.json_path.empty()) {
+    std::string j = fmt::format("{{\n  \"track\": \"{}\",\n  \"samples\": {},\n  \"horizons\": [", options.track_path,
+                                rows.size());
+    for (std::size_t h = 0; h < nh; ++h) {
+      j += fmt::format(R"({}{{"horizon_s": {:.4f}, "scored": {}, "seed_rms_mm": {:.3f}, "kalman_rms_mm": {:.3f}}})",
+                       h ? ", " : "", options.horizons[h], err_seed[h].size(), 1000.0 * rms(err_seed[h]),
+                       1000.0 * rms(err_kalman[h]));
+    }
+    j += "]\n}\n";
+    std::ofstream f(options.json_path, std::ios::binary);
+    f << j;
+    if (!f) {
+      spdlog::error("--json {}: cannot write the file", options.json_path);
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+} // namespace gk::app

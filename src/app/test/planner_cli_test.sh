@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `goalkeeper bench planner` and `goalkeeper eval-prediction` end to end.
+set -u
+gk="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+check() {
+  local what="$1"
+  shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
+}
+
+"$gk" bench planner --shots 12 --jobs 2 --json "$tmp/bp.json" >"$tmp/out" 2>"$tmp/err"
+check "bench planner exits 0" test $? -eq 0
+for key in '"planners"' '"seed": {' '"kalman": {' '"oracle": {' '"bands"' '"prediction_error_mm"' '"300"' '"200"' '"100"' \
+  '"gap_to_oracle_points"'; do
+  check "bench JSON has $key" grep -q "$key" "$tmp/bp.json"
+done
+if command -v python3 >/dev/null; then
+  check "bench JSON parses" python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert len(d["planners"]["kalman"]["bands"]) == 4' "$tmp/bp.json"
+fi
+check "bench prints the save-rate table" grep -q "kalman-oracle" "$tmp/out"
+check "bench prints the prediction table" grep -q "goal-line crossing error" "$tmp/out"
+
+# A straight ball at 2 m/s slowing at 0.3 m/s^2, 60 samples a second, with a header line.
+awk 'BEGIN { print "t,x,y"; for (k = 0; k < 60; k++) { t = k / 60; s = 2 * t - 0.15 * t * t; printf "%.5f,%.5f,%.5f\n", t, 2.0 - 0.98 * s, 0.1 - 0.2 * s } }' >"$tmp/track.csv"
+"$gk" eval-prediction --track "$tmp/track.csv" --json "$tmp/ep.json" >"$tmp/out" 2>"$tmp/err"
+check "eval-prediction exits 0" test $? -eq 0
+check "eval-prediction prints horizons" grep -q "200 ms" "$tmp/out"
+check "eval-prediction JSON" grep -q '"kalman_rms_mm"' "$tmp/ep.json"
+# On a noise-free rolling ball the filter's model is exact: its 300 ms error is below the constant-speed line's.
+if command -v python3 >/dev/null; then
+  check "kalman beats the line on a decelerating ball" python3 -c '
+import json, sys
+h = [x for x in json.load(open(sys.argv[1]))["horizons"] if abs(x["horizon_s"] - 0.3) < 1e-9][0]
+assert h["scored"] > 10 and h["kalman_rms_mm"] < h["seed_rms_mm"], h' "$tmp/ep.json"
+fi
+
+printf 't,x,y\n0,1,0\n0.1,0.9,zero\n' >"$tmp/bad.csv"
+"$gk" eval-prediction --track "$tmp/bad.csv" >"$tmp/out" 2>"$tmp/err"
+check "malformed track exits 2" test $? -eq 2
+check "malformed track names file and line" grep -q "bad.csv:3" "$tmp/err"
+printf '0,1,0\n0.1,0.9,0\n0.05,0.8,0\n' >"$tmp/back.csv"
+"$gk" eval-prediction --track "$tmp/back.csv" >"$tmp/out" 2>"$tmp/err"
+check "time going back is refused" grep -q "back.csv:3: t = 0.05 s does not follow" "$tmp/err"
+"$gk" eval-prediction --track "$tmp/missing.csv" >"$tmp/out" 2>"$tmp/err"
+check "missing track exits 2" test $? -eq 2
+
+echo "$passed passed, $failed failed"
+test "$failed" -eq 0

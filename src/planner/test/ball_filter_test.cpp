@@ -1,0 +1,212 @@
+#include "gk/planner/ball_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <vector>
+
+#include "gk/common/rng.hpp"
+#include "gk/planner/ball_model.hpp"
+
+namespace gk {
+namespace {
+
+using State = BallFilter::State;
+using Cov = BallFilter::Covariance;
+
+constexpr double kDt = 1.0 / 60.0;
+
+/// A draw from N(0, S) (S positive semi-definite).
+template <int N>
+Eigen::Matrix<double, N, 1> gaussian(Rng& rng, const Eigen::Matrix<double, N, N>& S) {
+  Eigen::Matrix<double, N, 1> w;
+  for (int i = 0; i < N; ++i) w(i) = rng.normal();
+  const Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt(S);
+  // S = P^T L D L^T P: x = P^T L sqrt(D) w has covariance S.
+  const Eigen::Matrix<double, N, 1> d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  Eigen::Matrix<double, N, 1> x = ldlt.matrixL() * (d.asDiagonal() * w);
+  return ldlt.transpositionsP().transpose() * x;
+}
+
+/// Process noise over dt as BallFilter::predict adds it.
+Cov processNoise(const FilterConfig& c, double dt) {
+  Cov Q = Cov::Zero();
+  const double q = c.accel_noise;
+  Q.topLeftCorner<2, 2>() = Mat2::Identity() * q * dt * dt * dt / 3.0;
+  Q.block<2, 2>(0, 2) = Mat2::Identity() * q * dt * dt / 2.0;
+  Q.block<2, 2>(2, 0) = Mat2::Identity() * q * dt * dt / 2.0;
+  Q.block<2, 2>(2, 2) = Mat2::Identity() * q * dt;
+  Q(4, 4) = c.decel_noise * dt;
+  return Q;
+}
+
+/// Range-dependent measurement noise like the D435's: 1 mm plus 3 mm per metre from a camera at (-0.3, 0).
+Mat2 noiseAt(const Vec2& p) {
+  const double sigma = 0.001 + 0.003 * (p - Vec2(-0.3, 0.0)).norm();
+  return Mat2::Identity() * sigma * sigma;
+}
+
+// The model: a rolling ball slows along its velocity and stops where v^2 / 2a says.
+TEST(BallFilter, PropagateMatchesTheRollingBall) {
+  const RollingBall ball{0.0, Vec2(2.0, 0.3), Vec2(-1.5, 0.4), 0.35};
+  State x;
+  x << ball.p0, ball.v0, ball.decel;
+  for (int k = 0; k < 300; ++k) x = BallFilter::propagate(x, kDt, nullptr);
+  const double t = 300 * kDt;
+  EXPECT_NEAR((x.head<2>() - ball.position(t)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(x.segment<2>(2).norm(), 0.0, 1e-12) << "stopped after " << ball.stopAfter() << " s";
+  EXPECT_NEAR((x.head<2>() - ball.p0).norm(), ball.stopDistance(), 1e-9);
+}
+
+// The analytic Jacobian agrees with central differences of the model.
+TEST(BallFilter, JacobianMatchesFiniteDifferences) {
+  State x;
+  x << 1.0, -0.2, -2.0, 0.7, 0.4;
+  for (const double dt : {kDt, 0.1, -0.05}) {
+    Cov F;
+    BallFilter::propagate(x, dt, &F);
+    for (int j = 0; j < 5; ++j) {
+      State e = State::Zero();
+      e(j) = 1e-6;
+      const State d = (BallFilter::propagate(x + e, dt, nullptr) - BallFilter::propagate(x - e, dt, nullptr)) / 2e-6;
+      for (int i = 0; i < 5; ++i) EXPECT_NEAR(F(i, j), d(i), 1e-6) << "dt " << dt << " F(" << i << "," << j << ")";
+    }
+  }
+}
+
+// Consistency: on tracks drawn from the filter's own model (process noise Q, range-dependent
+// measurement noise, deceleration from its prior), the normalised estimation error squared
+// averages to the state dimension, 5, within its 95 % band at nearly every step.
+TEST(BallFilter, NeesWithinBounds) {
+  const FilterConfig cfg;
+  constexpr int kRuns = 300;
+  constexpr int kSteps = 45;
+  std::vector<double> nees_sum(kSteps, 0.0);
+  Rng rng(2024);
+  const Cov Q = processNoise(cfg, kDt);
+  for (int r = 0; r < kRuns; ++r) {
+    // Speeds 1-3 m/s towards the goal from 1.5-2.5 m: none stops within the 0.75 s.
+    const double speed = rng.uniform(1.0, 3.0);
+    const double heading = kPi + rng.uniform(-0.4, 0.4);
+    State truth;
+    truth << rng.uniform(1.5, 2.5), rng.uniform(-0.5, 0.5), speed * std::cos(heading), speed * std::sin(heading),
+        std::max(0.0, rng.normal(cfg.decel_prior, cfg.decel_prior_sigma));
+    const auto measure = [&](const State& s) {
+      const Vec2 p = s.head<2>();
+      return std::pair<Vec2, Mat2>{p + gaussian<2>(rng, noiseAt(p)), noiseAt(p)};
+    };
+    const auto advance = [&](State s) {
+      s = BallFilter::propagate(s, kDt, nullptr) + gaussian<5>(rng, Q);
+      s(4) = std::max(0.0, s(4));
+      return s;
+    };
+    // The two-detection start takes its velocity over one frame, as the tracker does.
+    // Start the truth one frame earlier so that the first detection is of it.
+    const auto [z1, R1] = measure(truth);
+    truth = advance(truth);
+    const auto [z2, R2] = measure(truth);
+    BallFilter f = BallFilter::fromTwo(cfg, 0.0, z1, R1, kDt, z2, R2);
+    for (int k = 0; k < kSteps; ++k) {
+      truth = advance(truth);
+      f.predict((k + 2) * kDt);
+      const auto [z, R] = measure(truth);
+      f.update(z, R);
+      const State e = truth - f.state();
+      nees_sum[static_cast<std::size_t>(k)] += e.dot(f.covariance().ldlt().solve(e));
+    }
+  }
+  // chi2(5 * kRuns) / kRuns: mean 5, standard deviation sqrt(10 / kRuns).
+  const double half_band = 1.96 * std::sqrt(10.0 / kRuns);
+  int inside = 0;
+  double total = 0.0;
+  for (int k = 0; k < kSteps; ++k) {
+    const double mean = nees_sum[static_cast<std::size_t>(k)] / kRuns;
+    total += mean;
+    if (std::abs(mean - 5.0) <= half_band) ++inside;
+  }
+  EXPECT_NEAR(total / kSteps, 5.0, 0.5) << "mean NEES over all steps";
+  // 95 % bands: a handful of steps outside is chance; a biased filter fails most.
+  EXPECT_GE(inside, kSteps * 8 / 10) << inside << " of " << kSteps << " steps inside the 95 % band";
+}
+
+// From a start 0.2 m and 1.5 m/s off with a covariance that admits it, the estimate
+// converges to the truth: within 5 mm and 0.05 m/s after half a second of detections.
+TEST(BallFilter, ConvergesFromABadStart) {
+  const FilterConfig cfg;
+  const RollingBall truth{0.0, Vec2(2.0, 0.2), Vec2(-2.0, -0.1), 0.3};
+  State x0;
+  x0 << 2.2, 0.0, -0.5, 0.5, 0.1;
+  Cov P0 = Cov::Zero();
+  P0.diagonal() << 0.3 * 0.3, 0.3 * 0.3, 2.0 * 2.0, 2.0 * 2.0, 0.3 * 0.3;
+  BallFilter f(cfg, 0.0, x0, P0);
+  Rng rng(5);
+  for (int k = 1; k <= 30; ++k) {
+    const double t = k * kDt;
+    f.predict(t);
+    const Vec2 p = truth.position(t);
+    f.update(p + gaussian<2>(rng, noiseAt(p)), noiseAt(p));
+  }
+  const double t = 30 * kDt;
+  EXPECT_LT((f.position() - truth.position(t)).norm(), 0.005);
+  EXPECT_LT((f.velocity() - truth.velocity(t)).norm(), 0.05);
+}
+
+// The deceleration is learnt online: a ball rolling 1.5 s from a prior of 0.35 m/s^2
+// ends within 0.05 m/s^2 of its true 0.25, and its uncertainty has shrunk.
+TEST(BallFilter, EstimatesTheDeceleration) {
+  const FilterConfig cfg;
+  const RollingBall truth{0.0, Vec2(2.4, 0.0), Vec2(-1.8, 0.0), 0.25};
+  Rng rng(9);
+  const auto z = [&](double t) {
+    const Vec2 p = truth.position(t);
+    return Vec2(p + gaussian<2>(rng, noiseAt(p)));
+  };
+  const Vec2 z0 = z(0.0);
+  const Vec2 z1 = z(kDt);
+  BallFilter f = BallFilter::fromTwo(cfg, 0.0, z0, noiseAt(z0), kDt, z1, noiseAt(z1));
+  for (int k = 2; k <= 90; ++k) {
+    f.predict(k * kDt);
+    const Vec2 p = z(k * kDt);
+    f.update(p, noiseAt(p));
+  }
+  EXPECT_NEAR(f.decel(), 0.25, 0.05);
+  EXPECT_LT(std::sqrt(f.covariance()(4, 4)), 0.5 * cfg.decel_prior_sigma);
+}
+
+// A ball at rest stays at rest: its speed estimate stays near zero, and it never moves away.
+TEST(BallFilter, BallAtRest) {
+  const FilterConfig cfg;
+  const Vec2 p(1.0, 0.1);
+  Rng rng(3);
+  const auto z = [&] { return Vec2(p + gaussian<2>(rng, noiseAt(p))); };
+  const Vec2 z0 = z();
+  const Vec2 z1 = z();
+  BallFilter f = BallFilter::fromTwo(cfg, 0.0, z0, noiseAt(p), kDt, z1, noiseAt(p));
+  for (int k = 2; k <= 120; ++k) {
+    f.predict(k * kDt);
+    f.update(z(), noiseAt(p));
+    ASSERT_TRUE(f.state().allFinite());
+  }
+  EXPECT_LT(f.velocity().norm(), 0.02);
+  EXPECT_LT((f.position() - p).norm(), 0.003);
+  EXPECT_LT((f.ball().position(10.0) - p).norm(), 0.01) << "predicted to stay put";
+}
+
+// A late measurement (an earlier exposure from a second camera) can be folded in by
+// predicting back; the estimate stays consistent with the later one.
+TEST(BallFilter, OutOfOrderMeasurement) {
+  const FilterConfig cfg;
+  const RollingBall truth{0.0, Vec2(2.0, 0.0), Vec2(-2.0, 0.0), 0.3};
+  const Mat2 R = Mat2::Identity() * 1e-6;
+  BallFilter f = BallFilter::fromTwo(cfg, 0.0, truth.position(0.0), R, kDt, truth.position(kDt), R);
+  f.predict(0.1);
+  f.update(truth.position(0.1), R);
+  f.predict(0.09);
+  f.update(truth.position(0.09), R);
+  f.predict(0.2);
+  EXPECT_LT((f.position() - truth.position(0.2)).norm(), 0.002);
+}
+
+} // namespace
+} // namespace gk

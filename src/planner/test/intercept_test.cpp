@@ -1,0 +1,240 @@
+#include "gk/planner/intercept.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "frames.hpp"
+#include "gk/planner/kalman_planner.hpp"
+#include "gk/planner/line_fit.hpp"
+#include "gk/planner/planner.hpp"
+
+namespace gk {
+namespace {
+
+std::shared_ptr<const ReachModel> reach() {
+  static const auto model = makeReachModel(PlannerConfig{}, ArmConfig{});
+  return model;
+}
+
+PlannerConfig blockConfig() {
+  PlannerConfig c;
+  c.rebound.mode = ReboundMode::Block;
+  return c;
+}
+
+/// The arm's ready pose in joint angles.
+JointAngles ready() {
+  const ArmConfig arm;
+  return solvePaddleTarget(arm, {}, Pose2{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)}).q;
+}
+
+/// A ball rolled from (x0, y0) at `speed` towards the goal-line point (0, aim_y).
+Threat shot(int id, double x0, double y0, double aim_y, double speed, double t0 = 0.0, double decel = 0.3) {
+  const Vec2 p0(x0, y0);
+  const Vec2 v0 = (Vec2(0.0, aim_y) - p0).normalized() * speed;
+  return Threat{id, RollingBall{t0, p0, v0, decel}, p0};
+}
+
+// A path that misses the goal mouth, stops short of it, or rolls away is no threat; one
+// into the mouth is, and a slow one just short of the line counts with a deceleration margin.
+TEST(InterceptPlanner, Threats) {
+  const InterceptPlanner ip(blockConfig(), reach());
+  EXPECT_TRUE(ip.threatens(shot(1, 2.0, 0.3, 0.05, 2.0).path));
+  EXPECT_FALSE(ip.threatens(shot(1, 2.0, 0.3, 0.5, 2.0).path)) << "wide";
+  EXPECT_FALSE(ip.threatens(RollingBall{0.0, Vec2(1.0, 0.0), Vec2(1.0, 0.0), 0.3})) << "rolling away";
+  // 1.0 m/s at 0.3 m/s^2 stops after 1.67 m: 1.8 m out it stops short of the line.
+  const RollingBall slow = shot(1, 1.8, 0.0, 0.0, 1.0).path;
+  EXPECT_FALSE(ip.threatens(slow));
+  EXPECT_TRUE(ip.threatens(slow, 0.1)) << "with 0.1 m/s^2 less deceleration it reaches the line";
+}
+
+// Candidates lie on the path every sample_step, inside the arm's reach, in the ball's
+// order; each faces the ball (mode block) with its face centre one radius in front.
+TEST(InterceptPlanner, CandidatesAlongThePath) {
+  const PlannerConfig cfg = blockConfig();
+  const InterceptPlanner ip(cfg, reach());
+  const Threat th = shot(1, 2.0, 0.2, 0.0, 2.0);
+  const std::vector<Intercept> c = ip.candidates(th, ready(), 0.0);
+  ASSERT_GT(c.size(), 10u);
+  const double max_reach = 0.10 + 0.10 + 0.03 + cfg.intercept.ball_radius;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    EXPECT_LE(c[i].p_ball.norm(), max_reach + 1e-9);
+    EXPECT_GE(c[i].p_ball.x(), 0.0);
+    EXPECT_NEAR(th.path.direction().dot(Vec2(-std::sin(c[i].paddle.theta), std::cos(c[i].paddle.theta))), 0.0, 1e-9)
+        << "the face is across the path";
+    EXPECT_NEAR((c[i].paddle.p + unitVector(c[i].paddle.theta) * cfg.intercept.ball_radius - c[i].p_ball).norm(), 0.0, 1e-9);
+    if (i > 0) {
+      EXPECT_GT(c[i].t_ball, c[i - 1].t_ball);
+      EXPECT_NEAR((c[i].p_ball - c[i - 1].p_ball).norm(), cfg.intercept.sample_step, 1e-6);
+    }
+    EXPECT_EQ(c[i].in_time, c[i].t_ready + cfg.intercept.time_margin <= c[i].t_ball);
+  }
+}
+
+// A slow ball: every point is in time, and the earliest rule takes the first the ball reaches.
+TEST(InterceptPlanner, SlowBallEarliestPoint) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const Threat th = shot(1, 1.5, 0.3, 0.1, 1.5);
+  const std::vector<Intercept> c = ip.candidates(th, ready(), 0.0);
+  const Threat threats[] = {th};
+  const std::optional<Intercept> x = ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  EXPECT_TRUE(x->in_time);
+  ASSERT_FALSE(c.empty());
+  EXPECT_TRUE(c.front().in_time);
+  EXPECT_DOUBLE_EQ(x->t_ball, c.front().t_ball);
+}
+
+// A fast ball aimed at the far post: the points where it enters reach come too soon for
+// the arm, so the plan is a later point, still in time; the soonest-arm rule picks the
+// one with the shortest move among those in time.
+TEST(InterceptPlanner, FastBallLaterPoint) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const Threat th = shot(1, 1.0, 0.6, -0.16, 3.0);
+  const std::vector<Intercept> c = ip.candidates(th, ready(), 0.0);
+  ASSERT_FALSE(c.empty());
+  EXPECT_FALSE(c.front().in_time) << "the first points are not reachable in time";
+  const Threat threats[] = {th};
+  const std::optional<Intercept> x = ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  EXPECT_TRUE(x->in_time);
+  EXPECT_GT(x->t_ball, c.front().t_ball);
+  for (const Intercept& y : c)
+    if (y.t_ball < x->t_ball) {
+      EXPECT_FALSE(y.in_time) << "an earlier point in time was skipped";
+    }
+  ip.reset();
+  const std::optional<Intercept> s = ip.plan(threats, ready(), 0.0, InterceptRule::SoonestArm);
+  ASSERT_TRUE(s);
+  for (const Intercept& y : c)
+    if (y.in_time) {
+      EXPECT_GE(y.t_ready, s->t_ready - 1e-12);
+    }
+}
+
+// Out of reach: a path that passes 0.5 m from the base has no candidate and no plan.
+TEST(InterceptPlanner, OutOfReach) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const Threat th{1, RollingBall{0.0, Vec2(2.0, 0.5), Vec2(-2.0, 0.0), 0.0}, Vec2(2.0, 0.5)};
+  EXPECT_TRUE(ip.candidates(th, ready(), 0.0).empty());
+  const Threat threats[] = {th};
+  EXPECT_FALSE(ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall));
+}
+
+// Two balls: the one due first is met first when both can be saved that way; the plan's
+// schedule meets the most balls, not simply the nearest.
+TEST(InterceptPlanner, SchedulesTwoBalls) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const Threat early = shot(1, 1.2, -0.3, -0.1, 2.0);
+  const Threat late = shot(2, 2.0, 0.4, 0.1, 2.0, 0.4);
+  const Threat threats[] = {late, early};
+  const std::optional<Intercept> x = ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  EXPECT_EQ(x->ball_id, 1);
+  // And the second is still reachable in time from where the first leaves the arm.
+  bool second = false;
+  for (const Intercept& y : ip.candidates(late, x->q_goal, x->t_ball + 0.02)) second = second || y.in_time;
+  EXPECT_TRUE(second);
+}
+
+// Replanning with a path a little different (a new estimate) holds the point the arm is
+// going to rather than jumping to the new earliest one.
+TEST(InterceptPlanner, HoldsItsPoint) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const Threat a = shot(1, 1.5, 0.2, 0.02, 1.5);
+  const Threat first[] = {a};
+  const std::optional<Intercept> x = ip.plan(first, ready(), 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  // A later estimate, 5 mm to the side: the sample grid shifts; the new earliest point is
+  // a few samples sooner than the old one.
+  Threat b = a;
+  b.path.p0 += Vec2(0.0, 0.005);
+  b.path.t0 = 0.1;
+  b.path.p0 = a.path.position(0.1) + Vec2(0.0, 0.005) + a.path.direction() * 0.02;
+  b.path.v0 = a.path.velocity(0.1);
+  const Threat second[] = {b};
+  const std::optional<Intercept> y = ip.plan(second, x->q_goal, 0.1, InterceptRule::EarliestBall);
+  ASSERT_TRUE(y);
+  EXPECT_LT((y->p_ball - x->p_ball).norm(), 0.03);
+}
+
+// Aiming: with no limit the reflection sends the ball where asked; mode block and a zero
+// limit face the ball; the limit caps the turn.
+TEST(Rebound, AimFacing) {
+  const Vec2 v_in(-2.0, 0.5);
+  const Vec2 want = Vec2(1.0, 1.0).normalized();
+  const double e = 0.6;
+  const double theta = aimFacing(v_in, want, e, degToRad(80.0));
+  const Vec2 n = unitVector(theta);
+  const Vec2 v_out = v_in - (1.0 + e) * v_in.dot(n) * n;
+  EXPECT_GT(v_out.normalized().dot(want), std::cos(degToRad(0.5)));
+  const double facing = std::atan2(-v_in.y(), -v_in.x());
+  EXPECT_DOUBLE_EQ(aimFacing(v_in, Vec2(0.0, 0.0), e, degToRad(30.0)), facing);
+  EXPECT_DOUBLE_EQ(aimFacing(v_in, want, e, 0.0), facing);
+  const double capped = aimFacing(v_in, Vec2(0.0, -1.0), e, degToRad(10.0));
+  EXPECT_LE(std::abs(wrapAngle(capped - facing)), degToRad(10.0) + 1e-9);
+}
+
+// Rebound directions: thrower points back to the origin, away from the goal's centre, point at the point.
+TEST(Rebound, Directions) {
+  ReboundConfig c;
+  const Vec2 p(0.2, -0.1);
+  c.mode = ReboundMode::Thrower;
+  EXPECT_NEAR(reboundDirection(c, p, Vec2(2.0, 0.5)).dot((Vec2(2.0, 0.5) - p).normalized()), 1.0, 1e-12);
+  c.mode = ReboundMode::Away;
+  EXPECT_NEAR(reboundDirection(c, p, Vec2(2.0, 0.5)).dot(p.normalized()), 1.0, 1e-12);
+  c.mode = ReboundMode::Point;
+  c.x = 1.0;
+  c.y = 1.0;
+  EXPECT_NEAR(reboundDirection(c, p, Vec2(2.0, 0.5)).dot((Vec2(1.0, 1.0) - p).normalized()), 1.0, 1e-12);
+  c.mode = ReboundMode::Block;
+  EXPECT_EQ(reboundDirection(c, p, Vec2(2.0, 0.5)).norm(), 0.0);
+}
+
+// The kalman planner, fed a ball's detections, sends the paddle across its path in time;
+// with nothing threatening it sends the ready pose.
+TEST(KalmanPlanner, PlansAnInterceptThenReady) {
+  PlannerConfig cfg;
+  KalmanPlanner planner(cfg, ArmConfig{}, reach());
+  const Threat th = shot(1, 2.0, 0.2, 0.05, 2.5);
+  Plan plan;
+  constexpr double kDt = 1.0 / 60.0;
+  for (int k = 0; k < 20; ++k) {
+    const double t = k * kDt;
+    Detection d;
+    d.color = BallColor::Green;
+    d.p_W = Vec3(th.path.position(t).x(), th.path.position(t).y(), 0.021);
+    d.cov_W = Mat3::Identity() * 1e-6;
+    plan = planner.update(test::frame(t, {d}), t + 0.04);
+  }
+  ASSERT_TRUE(plan.target);
+  EXPECT_NE(plan.target->ball_id, 0);
+  // The paddle's face line passes within a centimetre of the ball's path.
+  const Vec2 face = plan.target->paddle.p + unitVector(plan.target->paddle.theta) * cfg.intercept.ball_radius;
+  const Line2 path{th.path.p0, th.path.direction()};
+  EXPECT_LT(path.distance(face), 0.01);
+  ASSERT_EQ(planner.threats().size(), 1u);
+  // A frame later nothing is seen and much later the ball is forgotten: ready pose.
+  for (int k = 20; k < 200; ++k) plan = planner.update(test::frame(k * kDt, {}), k * kDt + 0.04);
+  ASSERT_TRUE(plan.target);
+  EXPECT_EQ(plan.target->ball_id, 0);
+  EXPECT_DOUBLE_EQ(plan.target->paddle.p.x(), ArmConfig{}.ready.x);
+}
+
+// The oracle plans at the release from the truth alone, before any frame.
+TEST(OraclePlanner, PlansFromTheTruth) {
+  OraclePlanner oracle(blockConfig(), ArmConfig{}, reach());
+  const Threat th = shot(1, 1.0, 0.6, -0.16, 3.0);
+  const Plan plan = oracle.onTruth(BallTruth{1, BallColor::Blue, th.path}, 0.0);
+  ASSERT_TRUE(plan.target);
+  EXPECT_EQ(plan.target->ball_id, 1);
+  // Past the contact, with no other ball, back to the ready pose.
+  const Plan later = oracle.update(DetectionFrame{}, plan.target->t_arrival + 0.1);
+  ASSERT_TRUE(later.target);
+  EXPECT_EQ(later.target->ball_id, 0);
+}
+
+} // namespace
+} // namespace gk
