@@ -122,7 +122,9 @@ check "home ends with torque off" grep -q "torque off; stopped" "$tmp/err"
 "$gk" servo read --port "$pty" --id 2 torque_enable "${t[@]}" >"$tmp/out" 2>/dev/null
 check "the elbow is limp after home" grep -qx "torque_enable = 0" "$tmp/out"
 "$gk" servo read --port "$pty" --id 2 present_position "${t[@]}" >"$tmp/out" 2>/dev/null
-check "the elbow is at joint zero (tick 2048)" grep -q "present_position = 204[78] " "$tmp/out"
+# Within the 1 degree (11 ticks) that `home` counts as arrived: how far it has settled
+# beyond that by the time of the read depends on the machine's load.
+check "the elbow is at joint zero (tick 2048 +- 11)" awk '$1 == "present_position" { found = 1; ok = ($3 >= 2037 && $3 <= 2059) } END { exit !(found && ok) }' "$tmp/out"
 
 # Ctrl-C (SIGINT) while holding: home, torque off, exit 0.
 "$gk" servo home --port "$pty" "${t[@]}" >"$tmp/out" 2>"$tmp/err" &
