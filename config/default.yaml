@@ -133,6 +133,7 @@ planner:
 
   # kalman and oracle: choosing where the paddle meets the ball
   intercept:
+    choice: earliest  # kalman: earliest (first point the ball reaches in time) or slack (the one the arm reaches soonest)
     sample_step: 0.01  # m between candidate points on a path
     time_margin: 0.03  # s the paddle must be in place before the ball
     reach_tolerance_deg: 1.5  # degrees, a joint within this has arrived

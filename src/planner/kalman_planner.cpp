@@ -85,7 +85,9 @@ Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
     intercept_.reset();
     return readyPlan(arm_);
   }
-  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, InterceptRule::EarliestBall);
+  const InterceptRule rule =
+      config_.intercept.choice == InterceptChoice::Earliest ? InterceptRule::EarliestBall : InterceptRule::SoonestArm;
+  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, rule);
   last_ = x;
   if (!x) return readyPlan(arm_);
   return planOf(x);

@@ -60,8 +60,18 @@ struct FilterConfig {
   }
 };
 
+/// How the kalman planner ranks the points of a path it can reach in time.
+enum class InterceptChoice {
+  Earliest, ///< The first the ball gets to (TIGERs' goalie): least prediction, room to correct.
+  Slack,    ///< The one the arm gets to soonest: most time to spare (the oracle's rule).
+};
+
+inline constexpr Choice<InterceptChoice> kInterceptChoiceChoices[] = {{"earliest", InterceptChoice::Earliest},
+                                                                      {"slack", InterceptChoice::Slack}};
+
 /// Where the kalman and oracle planners meet a ball.
 struct InterceptConfig {
+  InterceptChoice choice = InterceptChoice::Earliest; ///< kalman only; the oracle always takes the most slack.
   double sample_step = 0.01;   ///< Metres between candidate points along a predicted path (TIGERs: 10 mm).
   double time_margin = 0.03;   ///< Seconds the paddle must be in place before the ball.
   double reach_tolerance_deg = 1.5; ///< Degrees: a joint within this of its goal has arrived.
@@ -80,6 +90,8 @@ struct InterceptConfig {
 
   template <class V>
   void visit(V& v) {
+    v.choice("choice", choice, std::span{kInterceptChoiceChoices},
+             "kalman: earliest (first point the ball reaches in time) or slack (the one the arm reaches soonest)");
     v.value("sample_step", sample_step, Range{0.001, 0.2}, "m between candidate points on a path");
     v.value("time_margin", time_margin, Range{0.0, 1.0}, "s the paddle must be in place before the ball");
     v.value("reach_tolerance_deg", reach_tolerance_deg, Range{0.05, 20.0}, "degrees, a joint within this has arrived");
