@@ -5,12 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "command_io.hpp"
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/match.hpp"
@@ -54,15 +54,9 @@ std::string gap(const BandScore& b, const BandScore& oracle) {
 } // namespace
 
 int runBenchPlanner(const BenchPlannerOptions& options) {
-  Config config;
-  std::vector<std::string> sets = options.config.sets;
-  if (options.seed >= 0) sets.push_back("sim.seed=" + std::to_string(options.seed));
-  try {
-    config = loadConfig(options.config.path, sets);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return kExitUsage;
-  }
+  const std::optional<Config> loaded = loadCommandConfig(options.config, seedOverride(options.seed));
+  if (!loaded) return kExitUsage;
+  const Config& config = *loaded;
   if (options.shots < 1) {
     spdlog::error("--shots: {} is not a positive number of shots", options.shots);
     return kExitUsage;
@@ -169,12 +163,7 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
                      errors(ek, median));
     j += fmt::format("  \"prediction_balls\": {}\n", errors(es, count));
     j += "}\n";
-    std::ofstream f(options.json_path, std::ios::binary);
-    f << j;
-    if (!f) {
-      spdlog::error("--json {}: cannot write the file", options.json_path);
-      return kExitFailure;
-    }
+    return writeTextFile(options.json_path, j);
   }
   return kExitOk;
 }

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +15,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "command_io.hpp"
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/camera_model.hpp"
@@ -196,13 +196,9 @@ std::string jsonNumber(std::optional<double> x) { return x ? fmt::format("{:.4f}
 } // namespace
 
 int runBenchVision(const BenchVisionOptions& options) {
-  Config config;
-  try {
-    config = loadConfig(options.config.path, options.config.sets);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return kExitUsage;
-  }
+  const std::optional<Config> loaded = loadCommandConfig(options.config);
+  if (!loaded) return kExitUsage;
+  Config config = *loaded;
   if (options.frames < 1) {
     spdlog::error("--frames: {} is not a positive number of frames", options.frames);
     return kExitUsage;
@@ -369,12 +365,7 @@ int runBenchVision(const BenchVisionOptions& options) {
       j += "}";
     }
     j += "\n  ]\n}\n";
-    std::ofstream file(options.json_path, std::ios::binary);
-    file << j;
-    if (!file) {
-      spdlog::error("--json {}: cannot write the file", options.json_path);
-      return kExitFailure;
-    }
+    return writeTextFile(options.json_path, j);
   }
   return kExitOk;
 }

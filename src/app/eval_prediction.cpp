@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "command_io.hpp"
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/planner/kalman_tracker.hpp"
@@ -116,13 +117,9 @@ double rms(const std::vector<double>& e) {
 } // namespace
 
 int runEvalPrediction(const EvalPredictionOptions& options) {
-  Config config;
-  try {
-    config = loadConfig(options.config.path, options.config.sets);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return kExitUsage;
-  }
+  const std::optional<Config> loaded = loadCommandConfig(options.config);
+  if (!loaded) return kExitUsage;
+  const Config& config = *loaded;
   for (const double h : options.horizons) {
     if (!(h > 0.0) || !std::isfinite(h)) {
       spdlog::error("--horizons: {} s is not a positive horizon", h);
@@ -181,12 +178,7 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
                        1000.0 * rms(err_kalman[h]));
     }
     j += "]\n}\n";
-    std::ofstream f(options.json_path, std::ios::binary);
-    f << j;
-    if (!f) {
-      spdlog::error("--json {}: cannot write the file", options.json_path);
-      return kExitFailure;
-    }
+    return writeTextFile(options.json_path, j);
   }
   return kExitOk;
 }

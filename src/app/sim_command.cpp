@@ -4,7 +4,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -12,6 +11,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "command_io.hpp"
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/match.hpp"
@@ -20,16 +20,11 @@
 namespace gk::app {
 
 int runSim(const SimOptions& options) {
-  Config config;
-  std::vector<std::string> sets = options.config.sets;
-  if (options.seed >= 0) sets.push_back("sim.seed=" + std::to_string(options.seed));
-  if (!options.sensor.empty()) sets.push_back("sim.sensor=" + options.sensor);
-  try {
-    config = loadConfig(options.config.path, sets);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return kExitUsage;
-  }
+  std::vector<std::string> extra = seedOverride(options.seed);
+  if (!options.sensor.empty()) extra.push_back("sim.sensor=" + options.sensor);
+  const std::optional<Config> loaded = loadCommandConfig(options.config, extra);
+  if (!loaded) return kExitUsage;
+  const Config& config = *loaded;
   if (options.shots < 1) {
     spdlog::error("--shots: {} is not a positive number of shots", options.shots);
     return kExitUsage;
@@ -132,14 +127,7 @@ int runSim(const SimOptions& options) {
                stdout);
   }
   std::fputs(fmt::format("simulated in {:.1f} s on {} thread(s)\n", seconds, jobs).c_str(), stdout);
-  if (!options.json_path.empty()) {
-    std::ofstream out(options.json_path, std::ios::binary);
-    out << board.json(config);
-    if (!out) {
-      spdlog::error("--json {}: cannot write the file", options.json_path);
-      return kExitFailure;
-    }
-  }
+  if (!options.json_path.empty()) return writeTextFile(options.json_path, board.json(config));
   return kExitOk;
 }
 

@@ -1,5 +1,7 @@
 #include "gk/planner/kalman_tracker.hpp"
 
+#include "assign.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -30,12 +32,7 @@ Mat2 KalmanTracker::measurementCovariance(const Detection& d) const {
 
 void KalmanTracker::update(const DetectionFrame& frame, double now) {
   const double t = filter_.timestamps == TimestampSource::Exposure ? frame.t_exposure : now - filter_.camera_latency;
-  struct Pair {
-    double cost;
-    std::size_t ball;
-    std::size_t detection;
-  };
-  std::vector<Pair> pairs;
+  std::vector<detail::AssignPair> pairs;
   std::vector<Mat2> R(frame.balls.size());
   std::vector<bool> valid(frame.balls.size());
   for (std::size_t j = 0; j < frame.balls.size(); ++j) {
@@ -63,18 +60,10 @@ void KalmanTracker::update(const DetectionFrame& frame, double now) {
       if (cost <= filter_.gate_chi2) pairs.push_back({cost, i, j});
     }
   }
-  // Cheapest pairs first; ties broken by index so the result never depends on sort stability.
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    if (a.cost != b.cost) return a.cost < b.cost;
-    if (a.ball != b.ball) return a.ball < b.ball;
-    return a.detection < b.detection;
-  });
-  std::vector<bool> ball_matched(balls_.size(), false);
-  std::vector<bool> det_matched(frame.balls.size(), false);
-  for (const Pair& pr : pairs) {
-    if (ball_matched[pr.ball] || det_matched[pr.detection]) continue;
-    ball_matched[pr.ball] = true;
-    det_matched[pr.detection] = true;
+  const detail::Assignment assigned = detail::assignGreedy(std::move(pairs), balls_.size(), frame.balls.size());
+  const std::vector<bool>& ball_matched = assigned.ball_matched;
+  const std::vector<bool>& det_matched = assigned.detection_matched;
+  for (const detail::AssignPair& pr : assigned.matches) {
     FilteredBall& b = balls_[pr.ball];
     const Vec2 z = frame.balls[pr.detection].p_W.head<2>();
     const Mat2& Rj = R[pr.detection];

@@ -1,5 +1,7 @@
 #include "gk/planner/tracker.hpp"
 
+#include "assign.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -47,12 +49,7 @@ void Tracker::addSample(TrackedBall& b, double t, const Vec2& p) {
 
 void Tracker::update(const DetectionFrame& frame) {
   const double t = frame.t_exposure;
-  struct Pair {
-    double distance;
-    std::size_t ball;
-    std::size_t detection;
-  };
-  std::vector<Pair> pairs;
+  std::vector<detail::AssignPair> pairs;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
     const Vec2 expected = balls_[i].extrapolate(t);
     const double gate = balls_[i].velocity_history.empty()
@@ -65,18 +62,10 @@ void Tracker::update(const DetectionFrame& frame) {
       if (dist <= gate) pairs.push_back({dist, i, j});
     }
   }
-  // Nearest pairs first; ties broken by index so the result never depends on sort stability.
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    if (a.distance != b.distance) return a.distance < b.distance;
-    if (a.ball != b.ball) return a.ball < b.ball;
-    return a.detection < b.detection;
-  });
-  std::vector<bool> ball_matched(balls_.size(), false);
-  std::vector<bool> det_matched(frame.balls.size(), false);
-  for (const Pair& pr : pairs) {
-    if (ball_matched[pr.ball] || det_matched[pr.detection]) continue;
-    ball_matched[pr.ball] = true;
-    det_matched[pr.detection] = true;
+  const detail::Assignment assigned = detail::assignGreedy(std::move(pairs), balls_.size(), frame.balls.size());
+  const std::vector<bool>& ball_matched = assigned.ball_matched;
+  const std::vector<bool>& det_matched = assigned.detection_matched;
+  for (const detail::AssignPair& pr : assigned.matches) {
     TrackedBall& b = balls_[pr.ball];
     addSample(b, t, frame.balls[pr.detection].p_W.head<2>());
     b.odds = std::min(b.odds + config_.odds_hit, config_.odds_max);

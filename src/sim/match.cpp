@@ -67,6 +67,14 @@ std::unique_ptr<SimulatedServoBus> makeServoBus(const Config& c) {
   return std::make_unique<SimServoBus>(c.arm);
 }
 
+/// Whether camera `cam` exposes a frame by t_after (seconds); if so its frame number,
+/// and the slot moves on to its next exposure.
+std::optional<std::int64_t> dueExposure(CameraSlot& cam, double t_after) {
+  if (t_after + 1e-9 < cam.t_next_frame) return std::nullopt;
+  cam.t_next_frame += cam.period;
+  return cam.frame_number++;
+}
+
 struct Clock {
   double dt;
   long step = 0;
@@ -294,9 +302,9 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
     const double t_after = clock.now();
     for (std::size_t k = 0; k < cameras.size(); ++k) {
       CameraSlot& cam = cameras[k];
-      if (t_after + kEps < cam.t_next_frame) continue;
-      const std::int64_t n = cam.frame_number++;
-      cam.t_next_frame += cam.period;
+      const std::optional<std::int64_t> due = dueExposure(cam, t_after);
+      if (!due) continue;
+      const std::int64_t n = *due;
       if (real_time) {
         if (!workers[k]->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t_after, n))
           ++result.stats.frames_dropped;
@@ -390,9 +398,9 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
     const double t_after = clock.now();
     for (std::size_t k = 0; k < cameras.size(); ++k) {
       CameraSlot& cam = cameras[k];
-      if (t_after + kEps < cam.t_next_frame) continue;
-      const std::int64_t n = cam.frame_number++;
-      cam.t_next_frame += cam.period;
+      const std::optional<std::int64_t> due = dueExposure(cam, t_after);
+      if (!due) continue;
+      const std::int64_t n = *due;
       Scene scene{&world.balls(), {}, c.sim.ball.radius};
       in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
     }

@@ -1,0 +1,23 @@
+#pragma once
+// What every sub-command does at its edges: load the configuration with the command's
+// own overrides, and write its JSON.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "gk/config/config.hpp"
+
+namespace gk::app {
+
+/// The configuration of --config and --set, then `extra` overrides (e.g. from --seed);
+/// nullopt after logging the error naming the file, line and key.
+std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std::vector<std::string>& extra = {});
+
+/// "sim.seed=S" for a --seed option, nothing for -1 (the configuration's own seed).
+std::vector<std::string> seedOverride(int seed);
+
+/// Writes `text` to `path` (a --json option); kExitOk, or kExitFailure after logging.
+int writeTextFile(const std::string& path, const std::string& text);
+
+} // namespace gk::app
