@@ -815,6 +815,18 @@ void checkRelations(const Config& c) {
   checkMinMax(t.odds_confirm, t.odds_max, "planner.tracker.odds_confirm", "planner.tracker.odds_max");
   checkMinMax(t.odds_initial, t.odds_max, "planner.tracker.odds_initial", "planner.tracker.odds_max");
   checkMinMax(t.odds_remove, t.odds_initial, "planner.tracker.odds_remove", "planner.tracker.odds_initial");
+  // The planner's goal is the simulated one: a planner guarding another width defends the
+  // wrong goal (widen the threat with planner.intercept.threat_margin instead).
+  if (c.planner.intercept.goal_half_width != c.sim.shots.goal_half_width) {
+    violated({"planner.intercept.goal_half_width", "sim.shots.goal_half_width"},
+             shortest(c.planner.intercept.goal_half_width) + " m differs from sim.shots.goal_half_width (" +
+                 shortest(c.sim.shots.goal_half_width) + " m); they describe the same goal");
+  }
+  if (c.planner.intercept.ball_radius != c.sim.ball.radius) {
+    violated({"planner.intercept.ball_radius", "sim.ball.radius"},
+             shortest(c.planner.intercept.ball_radius) + " m differs from sim.ball.radius (" +
+                 shortest(c.sim.ball.radius) + " m); they describe the same balls");
+  }
 
   const std::pair<const char*, const JointConfig*> joints[] = {
       {"arm.shoulder", &c.arm.shoulder}, {"arm.elbow", &c.arm.elbow}, {"arm.wrist", &c.arm.wrist}};

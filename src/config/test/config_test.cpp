@@ -636,6 +636,8 @@ TEST(Config, InconsistentPairsAreRejected) {
       {"planner.tracker.odds_remove=5", "planner.tracker.odds_remove", "planner.tracker.odds_max"},
       {"planner.tracker.odds_confirm=6", "planner.tracker.odds_confirm", "planner.tracker.odds_max"},
       {"camera.min_range=4", "camera.min_range", "camera.max_range"},
+      {"sim.shots.goal_half_width=0.2", "planner.intercept.goal_half_width", "sim.shots.goal_half_width"},
+      {"planner.intercept.ball_radius=0.02", "planner.intercept.ball_radius", "sim.ball.radius"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.assignment);
