@@ -101,6 +101,24 @@ vision:
     lateral_noise_px: 0.5  # covariance reported: pixels across the line of sight
     ransac_seed: 1  # seed of RANSAC sampling
 
+  # extrinsic calibration: ground planes and three balls at known places
+  calibration:
+    plane_samples: 150  # ground-plane fits to collect
+    ball_samples: 150  # detections of each ball to collect
+    green: [0.758, -0.218, 0.02135]  # m, world frame, true centre of the green ball [x, y, z]
+    orange: [0.758, 0.218, 0.02135]  # m, world frame, true centre of the orange ball [x, y, z]
+    blue: [1.9, 0.0, 0.02135]  # m, world frame, true centre of the blue ball [x, y, z]
+    ground_mask_height: 0.06  # m, depth points below this are ground candidates
+    plane_ransac_iterations: 200  # RANSAC iterations of the plane fit
+    plane_ransac_threshold: 0.01  # m, inlier distance from the plane
+    plane_min_inlier_ratio: 0.5  # inlier share a ground plane needs
+    plane_max_points: 4000  # ground candidates sampled per frame
+    cluster_height: 0.01  # m, cluster radius for heights
+    cluster_angle_deg: 1.0  # degrees, cluster radius for roll and pitch
+    cluster_ball: 0.02  # m, cluster radius for ball centres
+    cluster_iterations: 10  # iterations of the cluster outlier rejection
+    seed: 1  # seed of the plane fit's RANSAC
+
 # central planner
 planner:
   kind: kalman  # kalman (filter + intercept), seed (the report's), oracle (true ball states, sim only) or none
@@ -128,6 +146,8 @@ planner:
     decel_noise: 0.01  # m^2/s^5, random walk density of the deceleration
     fallback_sigma: 0.01  # m, detection sigma when it carries no covariance
     gate_chi2: 13.8  # squared Mahalanobis gate of a detection (2 dof)
+    noise_adapt_rate: 0.1  # rate the per-ball detection noise scale follows the innovations (0: off)
+    max_noise_scale: 16.0  # upper bound of the detection noise scale
     timestamps: exposure  # exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)
     camera_latency: 0.04  # s, mid-exposure to arrival, for timestamps: arrival
 

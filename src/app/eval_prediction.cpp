@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -30,13 +31,17 @@ struct TrackRow {
 /// Parses "t,x,y[,z]" rows (a header line of names is allowed first; blank lines and
 /// lines starting with # are skipped). Throws std::runtime_error naming file:line.
 std::vector<TrackRow> readTrack(const std::string& path, double default_z) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not a CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");
   std::vector<TrackRow> rows;
   std::string line;
   int number = 0;
+  bool header_allowed = true;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
@@ -46,20 +51,24 @@ std::vector<TrackRow> readTrack(const std::string& path, double default_z) {
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     const auto where = [&] { return fmt::format("{}:{}", path, number); };
     std::vector<double> v;
-    bool numeric = true;
+    int numeric = 0;
     for (const std::string& c : cells) {
       try {
         std::size_t used = 0;
-        v.push_back(std::stod(c, &used));
-        if (c.find_first_not_of(" \t", used) != std::string::npos) numeric = false;
+        const double x = std::stod(c, &used);
+        if (c.find_first_not_of(" \t", used) == std::string::npos) {
+          v.push_back(x);
+          ++numeric;
+        }
       } catch (const std::exception&) {
-        numeric = false;
       }
     }
-    if (!numeric) {
-      if (rows.empty() && number == static_cast<int>(1)) continue;  // the header
+    // The first line that is not a comment may be a header: names only, no number.
+    const bool is_header = header_allowed && numeric == 0;
+    header_allowed = false;
+    if (is_header) continue;
+    if (numeric != static_cast<int>(cells.size()))
       throw std::runtime_error(where() + ": '" + line + "' is not numbers t, x, y[, z]");
-    }
     if (v.size() < 3 || v.size() > 4)
       throw std::runtime_error(where() + ": " + std::to_string(v.size()) + " columns, expected t, x, y and optionally z");
     for (const double x : v)
@@ -147,7 +156,10 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
     d.p_W = rows[i].p;
     frame.balls.push_back(d);
     seed.update(frame);
-    kalman.update(frame, rows[i].t);
+    // The frame "arrives" its latency after exposure, so arrival timestamps see it as hardware would.
+    kalman.update(frame, rows[i].t + (config.planner.filter.timestamps == TimestampSource::Arrival
+                                          ? config.planner.filter.camera_latency
+                                          : 0.0));
     for (std::size_t h = 0; h < nh; ++h) {
       const double t = rows[i].t + options.horizons[h];
       const std::optional<Vec2> truth = recordedAt(rows, t);
@@ -169,6 +181,14 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
                        err_seed[h].size(), s, k, s > 0.0 ? fmt::format("{:.2f}", k / s) : "-");
   }
   std::fputs(out.c_str(), stdout);
+  const bool scored = std::any_of(err_seed.begin(), err_seed.end(), [](const auto& e) { return !e.empty(); });
+  if (!scored) {
+    spdlog::error("{}: no moment where both predictors had a prediction and the track went on for the horizon "
+                  "(a ball at rest gives the report's line nothing to fit; a track shorter than the horizons "
+                  "leaves nothing to compare)",
+                  options.track_path);
+    return kExitFailure;
+  }
   if (!options.json_path.empty()) {
     std::string j = fmt::format("{{\n  \"track\": \"{}\",\n  \"samples\": {},\n  \"horizons\": [", options.track_path,
                                 rows.size());

@@ -73,16 +73,26 @@ double ReachModel::jointTime(int j, double dq) const {
   return tab[k] + f * (tab[k + 1] - tab[k]);
 }
 
-double ReachModel::moveTime(const JointAngles& from, const JointAngles& to) const {
+double ReachModel::moveTime(const JointAngles& from, const JointAngles& to, const JointAngles* velocity) const {
+  const std::array<const JointConfig*, 3> joints{&arm_.shoulder, &arm_.elbow, &arm_.wrist};
   double t = 0.0;
-  for (int j = 0; j < 3; ++j) t = std::max(t, jointTime(j, to[j] - from[j]));
+  for (int j = 0; j < 3; ++j) {
+    const double dq = to[j] - from[j];
+    double tj = jointTime(j, dq);
+    if (velocity && std::isfinite((*velocity)[j]) && (*velocity)[j] * dq < 0.0) {
+      const double w = std::abs((*velocity)[j]);
+      const double a = joints[static_cast<std::size_t>(j)]->max_acceleration;
+      tj = w / a + jointTime(j, std::abs(dq) + w * w / (2.0 * a));
+    }
+    t = std::max(t, tj);
+  }
   return t;
 }
 
-std::optional<Reach> ReachModel::reach(const JointAngles& from, const Pose2& paddle) const {
+std::optional<Reach> ReachModel::reach(const JointAngles& from, const Pose2& paddle, const JointAngles* velocity) const {
   const TargetSolution s = solvePaddleTarget(arm_, from, paddle);
   if (s.code != ArmStatusCode::Moving) return std::nullopt;
-  return Reach{s.q, s.way, moveTime(from, s.q)};
+  return Reach{s.q, s.way, moveTime(from, s.q, velocity)};
 }
 
 } // namespace gk

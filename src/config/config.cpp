@@ -822,6 +822,11 @@ void checkRelations(const Config& c) {
              shortest(c.planner.intercept.goal_half_width) + " m differs from sim.shots.goal_half_width (" +
                  shortest(c.sim.shots.goal_half_width) + " m); they describe the same goal");
   }
+  if (c.planner.filter.timestamps == TimestampSource::Arrival && c.planner.filter.camera_latency != c.camera.latency) {
+    violated({"planner.filter.camera_latency", "camera.latency"},
+             shortest(c.planner.filter.camera_latency) + " s differs from camera.latency (" +
+                 shortest(c.camera.latency) + " s); with timestamps: arrival they are the same delay");
+  }
   if (c.planner.intercept.ball_radius != c.sim.ball.radius) {
     violated({"planner.intercept.ball_radius", "sim.ball.radius"},
              shortest(c.planner.intercept.ball_radius) + " m differs from sim.ball.radius (" +

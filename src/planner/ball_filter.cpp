@@ -45,13 +45,15 @@ BallFilter::State BallFilter::propagate(const State& x, double dt, Covariance* F
     out.head<2>() = p + v * dt;
     J.block<2, 2>(0, 2) = Mat2::Identity() * dt;
   } else if (dt > 0.0 && a * dt >= s) {
-    // It stops inside the step: s^2 / 2a further on, at rest.
+    // It stops inside the step: s^2 / 2a further on, at rest. The velocity rows keep the
+    // identity rather than the true derivative (zero): a stop predicted from an uncertain
+    // speed is itself uncertain, and a collapsed velocity covariance would gate out the
+    // detections of a ball that in fact rolls on.
     const Vec2 u = v / s;
     out.head<2>() = p + v * (s / (2.0 * a));
     out.segment<2>(2).setZero();
     J.block<2, 2>(0, 2) = (s / (2.0 * a)) * (Mat2::Identity() + u * u.transpose());
     J.block<2, 1>(0, 4) = -v * s / (2.0 * a * a);
-    J.block<2, 2>(2, 2).setZero();
   } else {
     const Vec2 u = v / s;
     const Mat2 du_dv = (Mat2::Identity() - u * u.transpose()) / s;
@@ -72,12 +74,14 @@ void BallFilter::predict(double t) {
   if (dt == 0.0) return;
   Mat5 F;
   x_ = propagate(x_, dt, &F);
+  // Noise for the time crossed either way; backwards the position-velocity correlation
+  // of the noise changes sign (dt^2 / 2 with dt < 0 is positive, dt^3 / 3 is not: use |dt|^3).
   const double h = std::abs(dt);
   const double q = config_.accel_noise;
   Mat5 Q = Mat5::Zero();
   Q.topLeftCorner<2, 2>() = Mat2::Identity() * (q * h * h * h / 3.0);
-  Q.block<2, 2>(0, 2) = Mat2::Identity() * (q * h * h / 2.0);
-  Q.block<2, 2>(2, 0) = Mat2::Identity() * (q * h * h / 2.0);
+  Q.block<2, 2>(0, 2) = Mat2::Identity() * (q * dt * h / 2.0);
+  Q.block<2, 2>(2, 0) = Mat2::Identity() * (q * dt * h / 2.0);
   Q.block<2, 2>(2, 2) = Mat2::Identity() * (q * h);
   Q(4, 4) = config_.decel_noise * h;
   P_ = F * P_ * F.transpose() + Q;

@@ -27,7 +27,12 @@ double aimFacing(const Vec2& v_in, const Vec2& d_out, double restitution, double
     const double theta = facing_ball + max_angle * static_cast<double>(k) / std::max(1, n);
     const Vec2 normal = unitVector(theta);
     const Vec2 v_out = v_in - (1.0 + restitution) * v_in.dot(normal) * normal;
-    const double c = v_out.normalized().dot(d);
+    // The contact reverses the ball's velocity but not its spin (still v_in's); felt
+    // friction then turns the slide into rolling at (5 v_out + 2 v_in) / 7 (docs/physics.md),
+    // and that is the direction it goes.
+    const Vec2 v_rolled = (5.0 * v_out + 2.0 * v_in) / 7.0;
+    if (v_rolled.squaredNorm() < 1e-12) continue;
+    const double c = v_rolled.normalized().dot(d);
     if (c > best_cos + 1e-12) {
       best_cos = c;
       best = theta;
@@ -73,7 +78,8 @@ bool InterceptPlanner::threatens(const RollingBall& path, double decel_margin) c
 }
 
 std::vector<Intercept> InterceptPlanner::candidates(const Threat& threat, const JointAngles& q_from,
-                                                    double t_start, std::optional<double> margin) const {
+                                                    double t_start, std::optional<double> margin,
+                                                    const JointAngles* w_from) const {
   const double time_margin = margin.value_or(config_.intercept.time_margin);
   std::vector<Intercept> out;
   const RollingBall& path = threat.path;
@@ -104,7 +110,7 @@ std::vector<Intercept> InterceptPlanner::candidates(const Threat& threat, const 
                                     degToRad(config_.rebound.max_angle_deg));
     // The ball touches the face's centre when its own centre is one radius in front of it.
     const Pose2 paddle{p_s - unitVector(facing) * ic.ball_radius, facing};
-    const std::optional<Reach> r = reach_->reach(q_from, paddle);
+    const std::optional<Reach> r = reach_->reach(q_from, paddle, w_from);
     if (!r) continue;
     Intercept x;
     x.ball_id = threat.id;
@@ -136,7 +142,7 @@ std::optional<Intercept> InterceptPlanner::pick(const std::vector<Intercept>& c,
 }
 
 std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats, const JointAngles& q_now,
-                                                double t_now, InterceptRule rule) {
+                                                double t_now, InterceptRule rule, const JointAngles* w_now) {
   if (threats.empty()) {
     last_.reset();
     return std::nullopt;
@@ -153,7 +159,9 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
   std::vector<std::vector<Intercept>> first_candidates(threats.size());
   for (std::size_t i : order) {
     const bool committed = last_ && last_->ball_id == threats[i].id;
-    first_candidates[i] = candidates(threats[i], q_now, t_now, committed ? std::optional<double>(0.0) : std::nullopt);
+    const std::optional<double> margin =
+        committed ? std::optional<double>(0.5 * config_.intercept.time_margin) : std::nullopt;
+    first_candidates[i] = candidates(threats[i], q_now, t_now, margin, w_now);
   }
 
   std::optional<Intercept> best_first;

@@ -20,6 +20,9 @@ Plan readyPlan(const ArmConfig& arm) {
   return Plan{PlanTarget{Pose2{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)}, 0, 0.0}};
 }
 
+/// Seconds after a planned contact that a frame must be taken at to tell whether it happened.
+constexpr double kAfterContact = 0.02;
+
 /// Seconds past its contact time that the paddle waits for a ball it lost sight of.
 constexpr double kLostHold = 0.1;
 
@@ -34,7 +37,22 @@ KalmanPlanner::KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, 
     : config_(config), arm_(arm), tracker_(config.tracker, config.filter), intercept_(config, std::move(reach)),
       q_arm_(readyJoints(arm)), q_ready_(q_arm_) {}
 
-void KalmanPlanner::armState(const JointAngles& q_present, double /*t*/) { q_arm_ = q_present; }
+namespace {
+
+/// Joint velocities (rad/s) from two arm states 0..0.1 s apart; zero otherwise.
+JointAngles velocityOf(const JointAngles& q0, double t0, const JointAngles& q1, double t1) {
+  const double dt = t1 - t0;
+  if (t0 < 0.0 || !(dt > 1e-6) || dt > 0.1) return {};
+  return {(q1.shoulder - q0.shoulder) / dt, (q1.elbow - q0.elbow) / dt, (q1.wrist - q0.wrist) / dt};
+}
+
+} // namespace
+
+void KalmanPlanner::armState(const JointAngles& q_present, double t) {
+  w_arm_ = velocityOf(q_arm_, t_arm_, q_present, t);
+  q_arm_ = q_present;
+  t_arm_ = t;
+}
 
 void KalmanPlanner::reset() {
   tracker_.reset();
@@ -43,13 +61,16 @@ void KalmanPlanner::reset() {
   last_.reset();
   met_.clear();
   q_arm_ = q_ready_;
+  w_arm_ = {};
+  t_arm_ = -1.0;
 }
 
 Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
   tracker_.update(frame, now);
-  // The ball met last: once its contact time is past with no detection on its old path
-  // since (it bounced off, and its new path starts a new track), it is dealt with.
-  if (last_ && now > last_->t_ball) {
+  // The ball met last: once a frame taken after its contact time has come in with no
+  // detection on its old path (it bounced off, and its new path starts a new track), it
+  // is dealt with. Frames are 40 ms old when they arrive, so `now` alone cannot tell.
+  if (last_ && tracker_.latestFrameTime() > last_->t_ball + kAfterContact) {
     for (const FilteredBall& b : tracker_.balls())
       if (b.id == last_->ball_id && b.filter && b.filter->time() <= last_->t_ball &&
           std::find(met_.begin(), met_.end(), b.id) == met_.end())
@@ -87,7 +108,7 @@ Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
   }
   const InterceptRule rule =
       config_.intercept.choice == InterceptChoice::Earliest ? InterceptRule::EarliestBall : InterceptRule::SoonestArm;
-  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, rule);
+  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, rule, &w_arm_);
   last_ = x;
   if (!x) return readyPlan(arm_);
   return planOf(x);
@@ -119,7 +140,11 @@ OraclePlanner::OraclePlanner(const PlannerConfig& config, const ArmConfig& arm, 
     : config_(config), intercept_(config, std::move(reach)), q_arm_(readyJoints(arm)), q_ready_(q_arm_),
       ready_{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)} {}
 
-void OraclePlanner::armState(const JointAngles& q_present, double /*t*/) { q_arm_ = q_present; }
+void OraclePlanner::armState(const JointAngles& q_present, double t) {
+  w_arm_ = velocityOf(q_arm_, t_arm_, q_present, t);
+  q_arm_ = q_present;
+  t_arm_ = t;
+}
 
 void OraclePlanner::reset() {
   balls_.clear();
@@ -127,6 +152,8 @@ void OraclePlanner::reset() {
   plan_.reset();
   intercept_.reset();
   q_arm_ = q_ready_;
+  w_arm_ = {};
+  t_arm_ = -1.0;
 }
 
 void OraclePlanner::replan(double now) {
@@ -139,7 +166,7 @@ void OraclePlanner::replan(double now) {
     if (t_line && *t_line < now) continue;
     threats.push_back(Threat{b.id, b.path, b.path.p0});
   }
-  plan_ = intercept_.plan(threats, q_arm_, now, InterceptRule::SoonestArm);
+  plan_ = intercept_.plan(threats, q_arm_, now, InterceptRule::SoonestArm, &w_arm_);
 }
 
 Plan OraclePlanner::current() const {

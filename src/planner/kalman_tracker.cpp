@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +19,7 @@ KalmanTracker::KalmanTracker(const TrackerConfig& tracker, const FilterConfig& f
 
 void KalmanTracker::reset() {
   balls_.clear();
+  t_latest_ = -std::numeric_limits<double>::infinity();
   next_id_ = 1;
 }
 
@@ -32,6 +34,7 @@ Mat2 KalmanTracker::measurementCovariance(const Detection& d) const {
 
 void KalmanTracker::update(const DetectionFrame& frame, double now) {
   const double t = filter_.timestamps == TimestampSource::Exposure ? frame.t_exposure : now - filter_.camera_latency;
+  t_latest_ = std::max(t_latest_, t);
   std::vector<detail::AssignPair> pairs;
   std::vector<Mat2> R(frame.balls.size());
   std::vector<bool> valid(frame.balls.size());
@@ -51,7 +54,7 @@ void KalmanTracker::update(const DetectionFrame& frame, double now) {
       const Vec2 z = d.p_W.head<2>();
       double cost = 0.0;
       if (predicted) {
-        cost = predicted->mahalanobis2(z, R[j]);
+        cost = predicted->mahalanobis2(z, R[j] * b.noise_scale);
       } else {
         const double dist = (z - b.p_last).norm();
         if (dist > radius) continue;
@@ -69,13 +72,25 @@ void KalmanTracker::update(const DetectionFrame& frame, double now) {
     const Mat2& Rj = R[pr.detection];
     if (b.filter) {
       b.filter->predict(t);
-      b.filter->update(z, Rj);
+      // pr.cost is this detection's NIS under the present scale: 2 on average when the
+      // scale is right; the scale follows it, never below the covariance as given. A young
+      // ball averages all its innovations so far (rate 1/n), an older one forgets at the rate.
+      if (filter_.noise_adapt_rate > 0.0) {
+        const double rate = std::max(filter_.noise_adapt_rate, 1.0 / static_cast<double>(std::max(1, b.hits - 1)));
+        b.noise_scale =
+            std::clamp(b.noise_scale * (1.0 + rate * (pr.cost / 2.0 - 1.0)), 1.0, filter_.max_noise_scale);
+      }
+      b.filter->update(z, Rj * b.noise_scale);
     } else if (t > b.t_last + 1e-6) {
       b.filter = BallFilter::fromTwo(filter_, b.t_last, b.p_last, b.R_last, t, z, Rj);
     }
-    b.t_last = std::max(b.t_last, t);
-    b.p_last = z;
-    b.R_last = Rj;
+    // A late frame (an earlier exposure from another camera) updates the filter but not
+    // the latest sighting, which a ball seen once starts its filter from.
+    if (t >= b.t_last) {
+      b.t_last = t;
+      b.p_last = z;
+      b.R_last = Rj;
+    }
     b.odds = std::min(b.odds + tracker_.odds_hit, tracker_.odds_max);
     ++b.hits;
   }

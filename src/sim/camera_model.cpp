@@ -125,11 +125,12 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     const Vec3 noisy_C = c_C + ray * rng_.normal(0.0, sigma_range) + across1 * rng_.normal(0.0, sigma_lateral) +
                          across2 * rng_.normal(0.0, sigma_lateral);
     Detection d{balls[i].color, X_WC_ * noisy_C, visible};
-    // The covariance the real detector would attach (its belief, vision.detector), not the
-    // noise drawn here (the simulated truth, sim.camera_model): by default they agree.
+    // The covariance the real detector would attach: its belief (vision.detector), not the
+    // noise drawn here (the simulated truth, sim.camera_model), and at the centre it found,
+    // not the true one. By default the two models agree.
     const Mat3 R_WC = X_WC_.linear();
     d.cov_W = R_WC *
-              detectionCovariance_C(camera_, c_C, depth_pixels, vision_.detector.range_noise_scale,
+              detectionCovariance_C(camera_, noisy_C, depth_pixels, vision_.detector.range_noise_scale,
                                     vision_.detector.lateral_noise_px) *
               R_WC.transpose();
     frame.balls.push_back(d);

@@ -121,6 +121,7 @@ struct World::Impl : public b2ContactListener {
   b2Body* paddle = nullptr;
   std::vector<b2Body*> ball_bodies;
   std::vector<int> pending_contacts;
+  std::vector<bool> rebound_rolling;  ///< Per ball: v_rebound is the rolled-out velocity.
   JointAngles q_now{};
   JointAngles q_next{};  ///< Where the arm will be after the next step; equals q_now when it holds still.
 };
@@ -152,6 +153,7 @@ int World::addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling
   body->CreateFixture(&fd);
   impl_->ball_bodies.push_back(body);
   impl_->pending_contacts.push_back(0);
+  impl_->rebound_rolling.push_back(false);
   BallState s;
   s.id = static_cast<int>(balls_.size()) + 1;
   s.color = color;
@@ -231,7 +233,12 @@ void World::step(double dt) {
     s.v = fromB2(body->GetLinearVelocity());
     if (began > 0) {
       s.p_rebound = s.p;
+      s.v_rebound = s.v;  // until it rolls again: then where it really goes
+      m.rebound_rolling[i] = false;
+    } else if (s.p_rebound && !m.rebound_rolling[i] && (s.v - s.v_spin).norm() < 1e-4) {
+      // Sliding friction has brought spin and velocity together: the heading from here on.
       s.v_rebound = s.v;
+      m.rebound_rolling[i] = true;
     }
     if (prev.x() > 0.0 && s.p.x() <= 0.0) {
       const double y0 = prev.y() + (s.p.y() - prev.y()) * prev.x() / (prev.x() - s.p.x());

@@ -7,7 +7,7 @@ set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 # as references (differential tests), the benchmark uses neither.
 gk_module(NAME vision
           SOURCES detection.cpp camera.cpp pixel_map.cpp morphology.cpp sphere_fit.cpp object_stage.cpp
-                  pixel_stage.cpp detector.cpp
+                  pixel_stage.cpp detector.cpp calibration.cpp
           DEPS gk::common)
 
 # Median time per frame of the fast and plain detector on synthetic 640x480 frames.

@@ -31,10 +31,13 @@ public:
   /// and settle, command delay included (linear between table entries).
   double jointTime(int j, double dq) const;
   /// Seconds until all three joints have moved from `from` to `to` (they move at once).
-  double moveTime(const JointAngles& from, const JointAngles& to) const;
+  /// With `velocity` (rad/s), a joint turning away from its goal first brakes at its
+  /// max_acceleration and then has that much further to go; one already turning towards
+  /// it is timed from rest (no credit taken).
+  double moveTime(const JointAngles& from, const JointAngles& to, const JointAngles* velocity = nullptr) const;
   /// The controller's answer to `paddle` from `from` (solvePaddleTarget) and its time;
   /// nullopt when the controller would refuse it.
-  std::optional<Reach> reach(const JointAngles& from, const Pose2& paddle) const;
+  std::optional<Reach> reach(const JointAngles& from, const Pose2& paddle, const JointAngles* velocity = nullptr) const;
 
   const ArmConfig& arm() const { return arm_; }
   double tolerance() const { return tolerance_; }

@@ -44,7 +44,8 @@ public:
   /// The estimate as a path to predict along.
   RollingBall ball() const { return {t_, position(), velocity(), std::max(0.0, decel())}; }
 
-  /// The motion model over dt seconds (either sign) and its Jacobian; exposed for tests.
+  /// The motion model over dt seconds (either sign) and its Jacobian (except in the step in
+  /// which the ball stops, where the velocity rows stay the identity); exposed for tests.
   static State propagate(const State& x, double dt, Covariance* F);
 
 private:

@@ -42,6 +42,12 @@ struct FilterConfig {
   /// Squared Mahalanobis distance (2 dof) within which a detection may update a ball:
   /// 13.8 keeps 99.9 % of true detections.
   double gate_chi2 = 13.8;
+  /// Per ball, the detections' covariance is scaled by a factor learnt from the innovations:
+  /// each update moves it by this fraction of (NIS / 2 - 1), so a camera noisier than its
+  /// model (another felt, light, a worn D435) widens the gate instead of splitting tracks.
+  /// 0 trusts the covariance as given.
+  double noise_adapt_rate = 0.1;
+  double max_noise_scale = 16.0;  ///< Upper bound of that factor (4x the standard deviation).
   TimestampSource timestamps = TimestampSource::Exposure;
   /// Seconds from mid-exposure to the planner, used with timestamps: arrival (CameraConfig::latency).
   double camera_latency = 0.040;
@@ -54,6 +60,9 @@ struct FilterConfig {
     v.value("decel_noise", decel_noise, Range{0.0, 100.0}, "m^2/s^5, random walk density of the deceleration");
     v.value("fallback_sigma", fallback_sigma, Range{1e-5, 1.0}, "m, detection sigma when it carries no covariance");
     v.value("gate_chi2", gate_chi2, Range{0.1, 1000.0}, "squared Mahalanobis gate of a detection (2 dof)");
+    v.value("noise_adapt_rate", noise_adapt_rate, Range{0.0, 1.0},
+            "rate the per-ball detection noise scale follows the innovations (0: off)");
+    v.value("max_noise_scale", max_noise_scale, Range{1.0, 10000.0}, "upper bound of the detection noise scale");
     v.choice("timestamps", timestamps, std::span{kTimestampSourceChoices},
              "exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)");
     v.value("camera_latency", camera_latency, Range{0.0, 1.0}, "s, mid-exposure to arrival, for timestamps: arrival");

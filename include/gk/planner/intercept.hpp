@@ -40,7 +40,8 @@ enum class InterceptRule {
 };
 
 /// The paddle facing (radians, frame W) that sends a ball arriving with velocity v_in
-/// towards direction d_out, under reflection with restitution e about the paddle normal,
+/// towards direction d_out: reflection with restitution e about the paddle normal, then the
+/// slide back into rolling ((5 v_out + 2 v_in) / 7, the spin unchanged by the contact);
 /// turned at most max_angle (radians) from facing the ball. Faces the ball when d_out is zero.
 double aimFacing(const Vec2& v_in, const Vec2& d_out, double restitution, double max_angle);
 
@@ -58,21 +59,24 @@ public:
   /// uncertain slow ball counts as a threat.
   bool threatens(const RollingBall& path, double decel_margin = 0.0) const;
 
-  /// Every candidate on the threat's path that the arm can take from `q_from`, the goals
-  /// being sent at `t_start` (seconds), in the order the ball reaches them; in time means
-  /// ready `margin` seconds before the ball (default intercept.time_margin).
+  /// Every candidate on the threat's path that the arm can take from `q_from` (moving at
+  /// `w_from` rad/s if given), the goals being sent at `t_start` (seconds), in the order the
+  /// ball reaches them; in time means ready `margin` seconds before the ball (default
+  /// intercept.time_margin).
   std::vector<Intercept> candidates(const Threat& threat, const JointAngles& q_from, double t_start,
-                                    std::optional<double> margin = std::nullopt) const;
+                                    std::optional<double> margin = std::nullopt,
+                                    const JointAngles* w_from = nullptr) const;
 
   /// The intercept to go for now: over the orders of the threats (up to four, soonest
   /// first), the one that meets the most balls in time, each from where the last left the
   /// arm; ties to the earlier first contact. With none in time, the least late point of
-  /// the first ball to arrive. The ball it went for last time keeps it with no time margin
-  /// (the arm is already on its way, faster than from rest), and so does its point while
-  /// that is still in time and the new one is not hold_time sooner. nullopt with no threats
-  /// or nothing in reach.
+  /// the first ball to arrive. The ball it went for last time is judged with half the time
+  /// margin (the arm already on its way is faster than from rest), and keeps its point while
+  /// that is still in time and no other is hold_time sooner. `w_now` (rad/s), the joints'
+  /// present velocities, times a joint that must reverse. nullopt with no threats or
+  /// nothing in reach.
   std::optional<Intercept> plan(std::span<const Threat> threats, const JointAngles& q_now, double t_now,
-                                InterceptRule rule);
+                                InterceptRule rule, const JointAngles* w_now = nullptr);
 
   /// Forgets the last choice.
   void reset() { last_.reset(); }

@@ -30,6 +30,8 @@ private:
   KalmanTracker tracker_;
   InterceptPlanner intercept_;
   JointAngles q_arm_{};   ///< Radians, latest arm state (the ready pose until told).
+  JointAngles w_arm_{};   ///< Rad/s, from the last two arm states.
+  double t_arm_ = -1.0;   ///< Seconds, when q_arm_ held; negative before any.
   JointAngles q_ready_{};
   std::vector<Threat> threats_;
   std::optional<Intercept> last_; ///< The intercept of the last update that had one.
@@ -57,6 +59,8 @@ private:
   PlannerConfig config_;
   InterceptPlanner intercept_;
   JointAngles q_arm_{};
+  JointAngles w_arm_{};
+  double t_arm_ = -1.0;
   JointAngles q_ready_{};
   Pose2 ready_;
   std::vector<BallTruth> balls_;

@@ -2,6 +2,7 @@
 /// Balls tracked with one BallFilter each: the report's odds (II.B.2) for creating,
 /// confirming and dropping balls; Mahalanobis gating and nearest-neighbour association
 /// on the filters' predictions, so crossing balls and missed frames keep their identity.
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct FilteredBall {
   Vec2 p_last{0.0, 0.0};            ///< Metres, latest detection.
   Mat2 R_last = Mat2::Identity();   ///< m^2, its covariance.
   std::optional<BallFilter> filter; ///< From the second detection on.
+  /// Multiplies the detections' covariances for this ball, learnt from its innovations
+  /// (filter.noise_adapt_rate); 1 while the camera is as noisy as its model says.
+  double noise_scale = 1.0;
 };
 
 class KalmanTracker {
@@ -42,6 +46,8 @@ public:
   bool confirmed(const FilteredBall& b) const { return b.filter.has_value() && b.odds >= tracker_.odds_confirm; }
   /// Metres^2 covariance of a detection's ground-plane position (its own, or filter.fallback_sigma).
   Mat2 measurementCovariance(const Detection& d) const;
+  /// Seconds: the latest time a frame was taken at (filter.timestamps), -inf before any.
+  double latestFrameTime() const { return t_latest_; }
   /// Detections dropped because their position was not finite, since construction.
   long rejectedDetections() const { return rejected_; }
 
@@ -51,6 +57,7 @@ private:
   std::vector<FilteredBall> balls_;
   int next_id_ = 1;
   long rejected_ = 0;
+  double t_latest_ = -std::numeric_limits<double>::infinity();
 };
 
 } // namespace gk

@@ -42,8 +42,9 @@ struct BallState {
   double rolling_decel = 0.0;///< m/s^2.
   BallFate fate = BallFate::Rolling;
   int arm_contacts = 0;      ///< Contacts begun with the paddle, links or base.
-  /// Where it was and how fast it left when its last contact with the arm began (after
-  /// Box2D resolved it): where a blocked ball went. Unset before any contact.
+  /// Where it was when its last contact with the arm began, and its velocity once felt
+  /// friction had turned the slide after the contact back into rolling (until then, the
+  /// velocity Box2D left it with): where a blocked ball went. Unset before any contact.
   std::optional<Vec2> p_rebound;  ///< Metres, frame W.
   std::optional<Vec2> v_rebound;  ///< m/s, frame W.
 };

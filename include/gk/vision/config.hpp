@@ -7,6 +7,7 @@
 
 #include "gk/common/geometry.hpp"
 #include "gk/common/schema.hpp"
+#include "gk/vision/calibration.hpp"
 
 namespace gk {
 
@@ -237,11 +238,13 @@ struct DetectorConfig {
 struct VisionConfig {
   VolumeMask volume;
   DetectorConfig detector;
+  CalibrationConfig calibration;
 
   template <class V>
   void visit(V& v) {
     v.section("volume", volume, "world-frame volume mask: only balls inside it are reported");
     v.section("detector", detector, "the report's ball detector");
+    v.section("calibration", calibration, "extrinsic calibration: ground planes and three balls at known places");
   }
 };
 

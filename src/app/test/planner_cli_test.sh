@@ -47,6 +47,20 @@ printf '0,1,0\n0.1,0.9,0\n0.05,0.8,0\n' >"$tmp/back.csv"
 check "time going back is refused" grep -q "back.csv:3: t = 0.05 s does not follow" "$tmp/err"
 "$gk" eval-prediction --track "$tmp/missing.csv" >"$tmp/out" 2>"$tmp/err"
 check "missing track exits 2" test $? -eq 2
+"$gk" eval-prediction --track "$tmp" >"$tmp/out" 2>"$tmp/err"
+check "a directory is named as one" grep -q "is a directory" "$tmp/err"
+# A mangled first data row is an error, not a header; a header after a comment is fine.
+printf '0.0,1.0,zz\n0.1,0.9,0\n0.2,0.8,0\n' >"$tmp/first.csv"
+"$gk" eval-prediction --track "$tmp/first.csv" >"$tmp/out" 2>"$tmp/err"
+check "mangled first row names line 1" grep -q "first.csv:1:" "$tmp/err"
+{ echo "# recorded on the lab felt"; cat "$tmp/track.csv"; } >"$tmp/commented.csv"
+"$gk" eval-prediction --track "$tmp/commented.csv" >"$tmp/out" 2>"$tmp/err"
+check "header after a comment is accepted" test $? -eq 0
+# A ball at rest: nothing to score is said, not printed as zero error.
+awk 'BEGIN { for (k = 0; k < 30; k++) printf "%.4f,1.0,0.0\n", k / 60 }' >"$tmp/rest.csv"
+"$gk" eval-prediction --track "$tmp/rest.csv" >"$tmp/out" 2>"$tmp/err"
+check "nothing scored exits 1" test $? -eq 1
+check "nothing scored is explained" grep -q "no moment where both predictors" "$tmp/err"
 
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

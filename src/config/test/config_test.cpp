@@ -645,6 +645,13 @@ TEST(Config, InconsistentPairsAreRejected) {
   }
 }
 
+// With arrival timestamps the filter's latency is the camera's: a mismatch names both.
+TEST(Config, ArrivalLatencyMustMatchTheCamera) {
+  EXPECT_NO_THROW(loadConfigFromString("", "my.yaml", {"planner.filter.timestamps=arrival"}));
+  EXPECT_TRUE(failsWith("", {"planner.filter.timestamps=arrival", "camera.latency=0.06"},
+                        {"planner.filter.camera_latency: ", "camera.latency"}));
+}
+
 // A cross-key error points at the line in the file that set the key.
 TEST(Config, CrossKeyErrorPointsAtFileLine) {
   EXPECT_EQ(messageOf("planner:\n  inner_radius: 0.2\n"),

@@ -193,19 +193,54 @@ TEST(BallFilter, BallAtRest) {
   EXPECT_LT((f.ball().position(10.0) - p).norm(), 0.01) << "predicted to stay put";
 }
 
-// A late measurement (an earlier exposure from a second camera) can be folded in by
-// predicting back; the estimate stays consistent with the later one.
+// A late measurement (an earlier exposure from a second camera) folded in by predicting
+// back gives nearly what taking the frames in order gives, and clearly more than leaving
+// the late frame out: over 200 noisy tracks the late-frame estimate stays within a fifth of
+// the in-order one's error of it while dropping the frame is off by much more.
 TEST(BallFilter, OutOfOrderMeasurement) {
   const FilterConfig cfg;
-  const RollingBall truth{0.0, Vec2(2.0, 0.0), Vec2(-2.0, 0.0), 0.3};
-  const Mat2 R = Mat2::Identity() * 1e-6;
-  BallFilter f = BallFilter::fromTwo(cfg, 0.0, truth.position(0.0), R, kDt, truth.position(kDt), R);
-  f.predict(0.1);
-  f.update(truth.position(0.1), R);
-  f.predict(0.09);
-  f.update(truth.position(0.09), R);
-  f.predict(0.2);
-  EXPECT_LT((f.position() - truth.position(0.2)).norm(), 0.002);
+  Rng rng(17);
+  double late_vs_ordered = 0.0;
+  double dropped_vs_ordered = 0.0;
+  for (int run = 0; run < 200; ++run) {
+    const RollingBall truth{0.0, Vec2(2.0, 0.0), Vec2(-2.0, 0.3), 0.3};
+    const Mat2 R = Mat2::Identity() * 0.004 * 0.004;
+    // Two cameras: one at 0, 1/60, 2/60 ...; the other half a frame later, arriving late.
+    std::vector<std::pair<double, Vec2>> z;
+    for (int k = 0; k < 8; ++k) {
+      for (const double t : {k * kDt, (k + 0.5) * kDt}) z.emplace_back(t, truth.position(t) + gaussian<2>(rng, R));
+    }
+    const auto run_filter = [&](bool late_in_order, bool drop_last_late) {
+      BallFilter f = BallFilter::fromTwo(cfg, z[0].first, z[0].second, R, z[1].first, z[1].second, R);
+      for (std::size_t i = 2; i + 2 < z.size(); ++i) {
+        f.predict(z[i].first);
+        f.update(z[i].second, R);
+      }
+      // The last pair: camera 2's frame (earlier exposure) after camera 1's.
+      const auto& early = z[z.size() - 2];
+      const auto& later = z[z.size() - 1];
+      if (late_in_order) {
+        f.predict(early.first);
+        f.update(early.second, R);
+        f.predict(later.first);
+        f.update(later.second, R);
+      } else {
+        f.predict(later.first);
+        f.update(later.second, R);
+        if (!drop_last_late) {
+          f.predict(early.first);
+          f.update(early.second, R);
+        }
+      }
+      f.predict(0.3);
+      return f.position();
+    };
+    const Vec2 ordered = run_filter(true, false);
+    late_vs_ordered += (run_filter(false, false) - ordered).squaredNorm();
+    dropped_vs_ordered += (run_filter(false, true) - ordered).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(late_vs_ordered), 0.2 * std::sqrt(dropped_vs_ordered))
+      << "late " << std::sqrt(late_vs_ordered / 200) << " m, dropped " << std::sqrt(dropped_vs_ordered / 200) << " m";
 }
 
 } // namespace

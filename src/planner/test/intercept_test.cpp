@@ -169,7 +169,8 @@ TEST(Rebound, AimFacing) {
   const double theta = aimFacing(v_in, want, e, degToRad(80.0));
   const Vec2 n = unitVector(theta);
   const Vec2 v_out = v_in - (1.0 + e) * v_in.dot(n) * n;
-  EXPECT_GT(v_out.normalized().dot(want), std::cos(degToRad(0.5)));
+  const Vec2 v_rolled = (5.0 * v_out + 2.0 * v_in) / 7.0;
+  EXPECT_GT(v_rolled.normalized().dot(want), std::cos(degToRad(0.5)));
   const double facing = std::atan2(-v_in.y(), -v_in.x());
   EXPECT_DOUBLE_EQ(aimFacing(v_in, Vec2(0.0, 0.0), e, degToRad(30.0)), facing);
   EXPECT_DOUBLE_EQ(aimFacing(v_in, want, e, 0.0), facing);

@@ -65,6 +65,40 @@ TEST(KalmanTracker, GateKeepsTrueDetections) {
   EXPECT_LE(splits, 10) << splits << " of 4000 detections started a second track";
 }
 
+// A camera twice as noisy as its detections' covariance says: the learnt noise scale keeps
+// the tracks whole (few splits, scale near 4), where trusting the covariance splits many.
+TEST(KalmanTracker, LearnsANoisierCamera) {
+  const RollingBall truth{0.0, Vec2(2.0, 0.3), Vec2(-2.5, -0.2), 0.35};
+  const auto splits = [&](double rate, double* scale) {
+    FilterConfig cfg;
+    cfg.noise_adapt_rate = rate;
+    int total = 0;
+    double scale_sum = 0.0;
+    for (int run = 0; run < 100; ++run) {
+      KalmanTracker tracker(TrackerConfig{}, cfg);
+      Rng rng(static_cast<std::uint64_t>(run) + 1000);
+      int max_id = 1;
+      for (int k = 0; k < 40; ++k) {
+        Detection d = det(BallColor::Blue, truth.position(k * kDt));
+        d.p_W.x() += rng.normal(0.0, 2.0 * kSigma);
+        d.p_W.y() += rng.normal(0.0, 2.0 * kSigma);
+        tracker.update(frame(k * kDt, {d}), k * kDt);
+        for (const FilteredBall& b : tracker.balls()) max_id = std::max(max_id, b.id);
+      }
+      total += max_id - 1;
+      if (const FilteredBall* b = byId(tracker, 1)) scale_sum += b->noise_scale;
+    }
+    if (scale) *scale = scale_sum / 100.0;
+    return total;
+  };
+  double scale = 0.0;
+  const int adaptive = splits(FilterConfig{}.noise_adapt_rate, &scale);
+  const int trusting = splits(0.0, nullptr);
+  EXPECT_LT(adaptive, trusting / 3) << adaptive << " splits learning the noise, " << trusting << " trusting it";
+  EXPECT_GT(scale, 2.0);
+  EXPECT_LT(scale, 8.0);
+}
+
 // Two balls of one colour whose paths cross (an X) keep their identities through the
 // crossing: each track's velocity still points along its own ball's path afterwards.
 TEST(KalmanTracker, CrossingBallsKeepIdentity) {

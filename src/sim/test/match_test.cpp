@@ -91,8 +91,9 @@ TEST(Match, KalmanBeatsSeedOnFastShots) {
   EXPECT_GE(saves[2], on_target - 1) << "oracle " << saves[2] << " of " << on_target;
 }
 
-// Rebound aim "away": balls the arm blocked leave the paddle away from the goal, most
-// within 20 degrees of straight away from its centre, and the outcome records where.
+// Rebound aim "away": balls the arm blocked roll off away from the goal, most within 20
+// degrees of straight away from its centre (without the aim, max_angle_deg 0, only 40 % are:
+// median 24 degrees), and the outcome records where.
 TEST(Match, ReboundGoesAway) {
   Config c;
   c.planner.rebound.mode = ReboundMode::Away;
@@ -102,8 +103,8 @@ TEST(Match, ReboundGoesAway) {
   const ReboundSummary r = board.rebounds();
   ASSERT_GT(r.aimed, 25);
   EXPECT_EQ(r.kept_out, r.blocked);
-  EXPECT_GE(r.within_20deg, r.aimed * 3 / 4);
-  EXPECT_LT(r.median_aim_error, degToRad(20.0));
+  EXPECT_GE(r.within_20deg, r.aimed * 6 / 10);
+  EXPECT_LT(r.median_aim_error, degToRad(18.0));
 }
 
 // With nobody in goal every on-target ball scores: on_target is decided by the unguarded run.
