@@ -160,7 +160,7 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
   for (std::size_t i : order) {
     const bool committed = last_ && last_->ball_id == threats[i].id;
     const std::optional<double> margin =
-        committed ? std::optional<double>(0.5 * config_.intercept.time_margin) : std::nullopt;
+        committed ? std::optional<double>(0.0) : std::nullopt;
     first_candidates[i] = candidates(threats[i], q_now, t_now, margin, w_now);
   }
 

@@ -20,8 +20,8 @@ Plan readyPlan(const ArmConfig& arm) {
   return Plan{PlanTarget{Pose2{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)}, 0, 0.0}};
 }
 
-/// Seconds after a planned contact that a frame must be taken at to tell whether it happened.
-constexpr double kAfterContact = 0.02;
+/// Seconds after a planned contact before the ball counts as met: timing slack.
+constexpr double kAfterContact = 0.01;
 
 /// Seconds past its contact time that the paddle waits for a ball it lost sight of.
 constexpr double kLostHold = 0.1;
@@ -67,14 +67,13 @@ void KalmanPlanner::reset() {
 
 Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
   tracker_.update(frame, now);
-  // The ball met last: once a frame taken after its contact time has come in with no
-  // detection on its old path (it bounced off, and its new path starts a new track), it
-  // is dealt with. Frames are 40 ms old when they arrive, so `now` alone cannot tell.
-  if (last_ && tracker_.latestFrameTime() > last_->t_ball + kAfterContact) {
+  // The ball met last is dealt with once its contact time, as last predicted from its
+  // latest detections, is past: the paddle was there then, and whether it bounced off or
+  // slipped by, the arm is free for the next ball. (Waiting for a frame taken after the
+  // contact would cost the camera's latency, 40 ms, on every second ball.)
+  if (last_ && now > last_->t_ball + kAfterContact) {
     for (const FilteredBall& b : tracker_.balls())
-      if (b.id == last_->ball_id && b.filter && b.filter->time() <= last_->t_ball &&
-          std::find(met_.begin(), met_.end(), b.id) == met_.end())
-        met_.push_back(b.id);
+      if (b.id == last_->ball_id && std::find(met_.begin(), met_.end(), b.id) == met_.end()) met_.push_back(b.id);
   }
   std::erase_if(met_, [&](int id) {
     return std::none_of(tracker_.balls().begin(), tracker_.balls().end(), [&](const FilteredBall& b) { return b.id == id; });

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -19,7 +18,6 @@ KalmanTracker::KalmanTracker(const TrackerConfig& tracker, const FilterConfig& f
 
 void KalmanTracker::reset() {
   balls_.clear();
-  t_latest_ = -std::numeric_limits<double>::infinity();
   next_id_ = 1;
 }
 
@@ -34,7 +32,6 @@ Mat2 KalmanTracker::measurementCovariance(const Detection& d) const {
 
 void KalmanTracker::update(const DetectionFrame& frame, double now) {
   const double t = filter_.timestamps == TimestampSource::Exposure ? frame.t_exposure : now - filter_.camera_latency;
-  t_latest_ = std::max(t_latest_, t);
   std::vector<detail::AssignPair> pairs;
   std::vector<Mat2> R(frame.balls.size());
   std::vector<bool> valid(frame.balls.size());

@@ -20,7 +20,7 @@ if(GK_BUILD_TESTS)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc)
   gk_test(NAME vision_test
           SOURCES test/camera_test.cpp test/pixel_test.cpp test/morphology_test.cpp test/sphere_fit_test.cpp
-                  test/detector_test.cpp
+                  test/detector_test.cpp test/calibration_test.cpp
           DEPS gk::vision opencv_core opencv_imgproc)
   target_include_directories(vision_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

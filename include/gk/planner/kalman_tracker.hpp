@@ -2,7 +2,6 @@
 /// Balls tracked with one BallFilter each: the report's odds (II.B.2) for creating,
 /// confirming and dropping balls; Mahalanobis gating and nearest-neighbour association
 /// on the filters' predictions, so crossing balls and missed frames keep their identity.
-#include <limits>
 #include <optional>
 #include <vector>
 
@@ -46,8 +45,6 @@ public:
   bool confirmed(const FilteredBall& b) const { return b.filter.has_value() && b.odds >= tracker_.odds_confirm; }
   /// Metres^2 covariance of a detection's ground-plane position (its own, or filter.fallback_sigma).
   Mat2 measurementCovariance(const Detection& d) const;
-  /// Seconds: the latest time a frame was taken at (filter.timestamps), -inf before any.
-  double latestFrameTime() const { return t_latest_; }
   /// Detections dropped because their position was not finite, since construction.
   long rejectedDetections() const { return rejected_; }
 
@@ -57,7 +54,6 @@ private:
   std::vector<FilteredBall> balls_;
   int next_id_ = 1;
   long rejected_ = 0;
-  double t_latest_ = -std::numeric_limits<double>::infinity();
 };
 
 } // namespace gk
