@@ -109,6 +109,7 @@ vision:
     orange: [0.758, 0.218, 0.02135]  # m, world frame, true centre of the orange ball [x, y, z]
     blue: [1.9, 0.0, 0.02135]  # m, world frame, true centre of the blue ball [x, y, z]
     ground_mask_height: 0.06  # m, depth points below this are ground candidates
+    plane_max_range: 1.5  # m, ground candidates farther than this are left out
     plane_ransac_iterations: 200  # RANSAC iterations of the plane fit
     plane_ransac_threshold: 0.01  # m, inlier distance from the plane
     plane_min_inlier_ratio: 0.5  # inlier share a ground plane needs

@@ -1,7 +1,7 @@
 add_executable(goalkeeper main.cpp command_io.cpp sim_command.cpp bench_vision.cpp bench_planner.cpp eval_prediction.cpp
-               servo_command.cpp)
+               servo_command.cpp calibrate_command.cpp)
 target_include_directories(goalkeeper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel CLI11::CLI11 spdlog::spdlog fmt::fmt)
+target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel CLI11::CLI11 spdlog::spdlog fmt::fmt yaml-cpp)
 # The report's PCL/OpenCV pipeline for `bench vision`, where it was built (GK_HAVE_REFERENCE).
 if(TARGET gk_vision_reference)
   target_link_libraries(goalkeeper PRIVATE gk_vision_reference)
@@ -39,4 +39,6 @@ if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(o
   # generated track and names a malformed one by file and line.
   add_test(NAME bench_planner_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/planner_cli_test.sh $<TARGET_FILE:goalkeeper>)
   set_tests_properties(bench_planner_smoke PROPERTIES TIMEOUT 300)
+  add_test(NAME calibrate_cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/calibrate_cli_test.sh $<TARGET_FILE:goalkeeper>)
+  set_tests_properties(calibrate_cli_end_to_end PROPERTIES TIMEOUT 300)
 endif()

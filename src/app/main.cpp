@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "gk/config/config.hpp"
+#include "calibrate_command.hpp"
 #include "servo_command.hpp"
 
 namespace {
@@ -95,6 +96,31 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--horizons", eval.horizons, "seconds ahead to score (repeatable)")->capture_default_str();
   eval_cmd->add_option("--json", eval.json_path, "also write the results as JSON to this file");
 
+  gk::app::CalibrateOptions cal;
+  CLI::App* cal_cmd = app.add_subcommand(
+      "calibrate", "the report's extrinsic calibration: ground planes and three balls at known places (simulated camera "
+                   "unless --bag)");
+  cal_cmd->require_subcommand(0, 1);
+  addConfigOptions(cal_cmd, cal.config);
+  cal_cmd->add_option("--camera", cal.camera, "camera.name or an extra_cameras name (default: camera)");
+  cal_cmd->add_option("--samples", cal.samples, "plane and ball samples to collect (default: vision.calibration.*)");
+  cal_cmd->add_option("--bag", cal.bag_path, "collect from a RealSense .bag recording instead of the simulated camera");
+  cal_cmd->add_option("--sim-pose", cal.sim_pose, "the simulated camera's true pose: x,y,z (m),roll,pitch,yaw (deg)")
+      ->delimiter(',')
+      ->expected(6);
+  cal_cmd->add_option("--out", cal.out_path, "write the configuration with this camera calibrated to FILE");
+  cal_cmd->add_option("--save-measurements", cal.measurements_out, "write the collected samples (calibrate solve's input)");
+  CLI::App* cal_solve = cal_cmd->add_subcommand("solve", "solve from recorded measurements (YAML: planes, balls, truth)");
+  addConfigOptions(cal_solve, cal.config);
+  cal_solve->add_option("--measurements", cal.measurements_path, "YAML with planes, balls and truth")->required();
+  cal_solve->add_option("--out", cal.out_path, "write rotation, translation, height, roll, pitch, yaw, transformed");
+  CLI::App* cal_check = cal_cmd->add_subcommand("check", "do all configured cameras see the calibration balls in the same place?");
+  addConfigOptions(cal_check, cal.config);
+  cal_check->add_option("--samples", cal.samples, "rendered frames per camera")->capture_default_str();
+  cal_check->add_option("--tolerance", cal.tolerance, "metres two cameras may disagree by")->capture_default_str();
+  cal_check->add_option("--truth-config", cal.truth_config_path,
+                        "configuration with the cameras' true poses, rendered from (default: --config's)");
+
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
@@ -111,5 +137,8 @@ int main(int argc, char** argv) {
   if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
   if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
   if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
+  if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
+  if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
+  if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);
   return gk::app::kExitUsage;
 }

@@ -227,36 +227,144 @@ CalibrationResult solveCalibration(const CalibrationMeasurements& m, const std::
     }
   }
 
-  // Level the measured layout, then turn it about z onto the true one (2-D Procrustes; for
-  // two balls exactly the report's angle between their vectors).
+  // Each ball weighs by how well the camera measures it: Intel's depth RMS grows with the
+  // square of the range, so the weight falls with its fourth power (a ball at 2 m counts
+  // 1/16 of one at 1 m, whose centre is also the less biased by the sphere fit).
+  std::map<BallColor, double> weight;
+  double total = 0.0;
+  for (const auto& [colour, c] : r.measured_C) {
+    const double z2 = std::max(c.squaredNorm(), 1e-6);
+    weight[colour] = 1.0 / (z2 * z2);
+    total += weight[colour];
+  }
+  // Level the measured layout, then turn it about z onto the true one (weighted 2-D
+  // Procrustes; for two balls exactly the report's angle between their vectors).
   const Mat3 R_tilt = rotationOf(r.roll, r.pitch, 0.0);
   Vec2 q_mean = Vec2::Zero();
   Vec2 t_mean = Vec2::Zero();
   for (const auto& [colour, c] : r.measured_C) {
-    q_mean += (R_tilt * c).head<2>();
-    t_mean += truth.at(colour).head<2>();
+    q_mean += weight[colour] * (R_tilt * c).head<2>();
+    t_mean += weight[colour] * truth.at(colour).head<2>();
   }
-  const double n = static_cast<double>(r.measured_C.size());
-  q_mean /= n;
-  t_mean /= n;
+  q_mean /= total;
+  t_mean /= total;
   double cross = 0.0;
   double dot = 0.0;
   for (const auto& [colour, c] : r.measured_C) {
     const Vec2 q = (R_tilt * c).head<2>() - q_mean;
     const Vec2 t = truth.at(colour).head<2>() - t_mean;
-    cross += q.x() * t.y() - q.y() * t.x();
-    dot += q.dot(t);
+    cross += weight[colour] * (q.x() * t.y() - q.y() * t.x());
+    dot += weight[colour] * q.dot(t);
   }
   r.yaw = std::atan2(cross, dot);
   r.R_WC = rotationOf(r.roll, r.pitch, r.yaw);
   Vec3 offset = Vec3::Zero();
-  for (const auto& [colour, c] : r.measured_C) offset += truth.at(colour) - r.R_WC * c;
-  r.p_WC = offset / n;
+  for (const auto& [colour, c] : r.measured_C) offset += weight[colour] * (truth.at(colour) - r.R_WC * c);
+  r.p_WC = offset / total;
   for (const auto& [colour, c] : r.measured_C) {
     r.transformed_W[colour] = r.R_WC * c + r.p_WC;
     r.residual_W[colour] = r.transformed_W[colour] - truth.at(colour);
   }
   return r;
 }
+
+} // namespace gk
+
+#include "gk/vision/detector.hpp"
+#include "gk/vision/rgbd.hpp"
+
+namespace gk {
+
+struct CalibrationCollector::Impl {
+  CameraConfig nominal;
+  CalibrationConfig config;
+  Iso3 X_WC;
+  BallDetector detector;
+  Rng rng;
+  CalibrationMeasurements m;
+  std::vector<Vec3> ground;
+
+  static VisionConfig opened(VisionConfig v) {
+    // A camera pitched a few degrees off its configured pose sees a ball 2 m out some
+    // 10 cm above or below where it would be: heights do not mask balls here.
+    v.volume.z_min = -1.0;
+    v.volume.z_max = 1.0;
+    return v;
+  }
+
+  Impl(const CameraConfig& cam, const VisionConfig& vision)
+      : nominal(cam), config(vision.calibration), X_WC(cam.X_WC()), detector(cam, opened(vision)),
+        rng(static_cast<std::uint64_t>(vision.calibration.seed)) {}
+};
+
+CalibrationCollector::CalibrationCollector(const CameraConfig& nominal, const VisionConfig& vision)
+    : impl_(std::make_unique<Impl>(nominal, vision)) {}
+CalibrationCollector::~CalibrationCollector() = default;
+CalibrationCollector::CalibrationCollector(CalibrationCollector&&) noexcept = default;
+CalibrationCollector& CalibrationCollector::operator=(CalibrationCollector&&) noexcept = default;
+
+bool CalibrationCollector::add(const RgbdFrame& frame, std::string* error) {
+  Impl& s = *impl_;
+  std::string why;
+  const DetectionFrame det = s.detector.detect(frame, nullptr, &why);
+  if (!why.empty()) {
+    if (error) *error = why;
+    return false;
+  }
+  const Iso3 X_CW = s.X_WC.inverse();
+  for (const Detection& d : det.balls) {
+    std::vector<Vec3>& v = s.m.balls[d.color];
+    if (v.size() < static_cast<std::size_t>(s.config.ball_samples)) v.push_back(X_CW * d.p_W);
+  }
+  if (s.m.planes.size() >= static_cast<std::size_t>(s.config.plane_samples)) return true;
+  // Ground candidates: depth points the configured pose puts near the ground.
+  s.ground.clear();
+  const Intrinsics& k = frame.depth_intrinsics;
+  for (int v = 0; v < frame.depth.height; ++v) {
+    for (int u = 0; u < frame.depth.width; ++u) {
+      const std::uint16_t raw = frame.depth.at(u, v);
+      if (raw == 0) continue;
+      const double z = raw * frame.depth_scale;
+      if (z > s.config.plane_max_range) continue;
+      const Vec3 p_C((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
+      if ((s.X_WC * p_C).z() < s.config.ground_mask_height) s.ground.push_back(p_C);
+    }
+  }
+  // A random subset keeps the fit's cost bounded; RANSAC needs no more.
+  const auto max_points = static_cast<std::size_t>(s.config.plane_max_points);
+  for (std::size_t i = 0; i < std::min(max_points, s.ground.size()); ++i) {
+    const auto j = i + std::min(s.ground.size() - i - 1,
+                                static_cast<std::size_t>(s.rng.uniform() * static_cast<double>(s.ground.size() - i)));
+    std::swap(s.ground[i], s.ground[j]);
+  }
+  if (s.ground.size() > max_points) s.ground.resize(max_points);
+  const std::optional<PlaneC> plane = fitPlaneRansac(s.ground, s.config.plane_ransac_iterations,
+                                                     s.config.plane_ransac_threshold, s.config.plane_min_inlier_ratio,
+                                                     s.rng);
+  if (plane) s.m.planes.push_back(*plane);
+  return true;
+}
+
+bool CalibrationCollector::done() const {
+  const Impl& s = *impl_;
+  if (s.m.planes.size() < static_cast<std::size_t>(s.config.plane_samples)) return false;
+  for (const BallColor c : {BallColor::Green, BallColor::Orange, BallColor::Blue}) {
+    const auto it = s.m.balls.find(c);
+    if (it == s.m.balls.end() || it->second.size() < static_cast<std::size_t>(s.config.ball_samples)) return false;
+  }
+  return true;
+}
+
+std::string CalibrationCollector::progress() const {
+  const Impl& s = *impl_;
+  std::string out = fmt::format("planes {}/{}", s.m.planes.size(), s.config.plane_samples);
+  for (const BallColor c : {BallColor::Green, BallColor::Orange, BallColor::Blue}) {
+    const auto it = s.m.balls.find(c);
+    out += fmt::format(", {} {}/{}", toString(c), it == s.m.balls.end() ? 0 : it->second.size(), s.config.ball_samples);
+  }
+  return out;
+}
+
+const CalibrationMeasurements& CalibrationCollector::measurements() const { return impl_->m; }
 
 } // namespace gk

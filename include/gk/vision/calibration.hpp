@@ -4,6 +4,7 @@
 /// at known places give its yaw and position. Pure: measurements in, a pose out.
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -29,6 +30,10 @@ struct CalibrationConfig {
   /// Metres, frame W under the configured (uncalibrated) pose: depth points below this
   /// height are ground candidates for the plane fit (the report's height mask).
   double ground_mask_height = 0.06;
+  /// Metres: ground candidates farther than this from the camera are left out. Depth noise
+  /// grows with the square of the range; the far felt would tilt the plane by more than
+  /// the near felt can correct (0.1 degree of pitch moves a ball 2 m out by 3.5 mm).
+  double plane_max_range = 1.5;
   int plane_ransac_iterations = 200;
   double plane_ransac_threshold = 0.01;  ///< Metres from the plane for an inlier.
   double plane_min_inlier_ratio = 0.5;   ///< A fit with fewer inliers is no ground plane.
@@ -49,6 +54,7 @@ struct CalibrationConfig {
     v.value("orange", orange, Range{-20.0, 20.0}, "m, world frame, true centre of the orange ball [x, y, z]");
     v.value("blue", blue, Range{-20.0, 20.0}, "m, world frame, true centre of the blue ball [x, y, z]");
     v.value("ground_mask_height", ground_mask_height, Range{0.0, 1.0}, "m, depth points below this are ground candidates");
+    v.value("plane_max_range", plane_max_range, Range{0.1, 20.0}, "m, ground candidates farther than this are left out");
     v.value("plane_ransac_iterations", plane_ransac_iterations, Range{1, 100000}, "RANSAC iterations of the plane fit");
     v.value("plane_ransac_threshold", plane_ransac_threshold, Range{1e-4, 1.0}, "m, inlier distance from the plane");
     v.value("plane_min_inlier_ratio", plane_min_inlier_ratio, Range{0.0, 1.0}, "inlier share a ground plane needs");
@@ -117,7 +123,7 @@ struct CalibrationResult {
 /// and pitch; ball centres clustered per colour; tilt from the plane normal; yaw by
 /// aligning the measured ball layout (levelled) with the true one (the vector between two
 /// balls, or all of them in the least-squares sense); translation the mean offset between
-/// true and measured balls. `truth` gives the world centre of each colour used. Throws
+/// true and measured balls. Balls weigh by 1 / range^4 (Intel's depth variance) in both. `truth` gives the world centre of each colour used. Throws
 /// CalibrationError naming what is missing or degenerate: no plane, fewer than
 /// `min_samples` of a quantity, a measured colour without a true position, fewer than two
 /// balls, balls too close together, or balls in a line with the camera (one hides another).
@@ -130,5 +136,37 @@ CalibrationResult solveCalibration(const CalibrationMeasurements& m, const std::
 /// there are fewer than three. `inliers` (optional) receives the inlier count.
 std::optional<PlaneC> fitPlaneRansac(std::span<const Vec3> points, int iterations, double threshold,
                                      double min_inlier_ratio, Rng& rng, std::size_t* inliers = nullptr);
+
+class BallDetector;
+struct RgbdFrame;
+struct CameraConfig;
+struct VisionConfig;
+
+/// Collects calibration measurements from RGB-D frames (report II.A.2): each frame's ground
+/// plane (RANSAC on the depth points that the configured, uncalibrated pose puts below
+/// ground_mask_height) and its ball centres (the detector, with the volume mask's height
+/// limits opened so that a camera tilted more than configured still finds them), both in
+/// the camera frame. Pure: frames in, measurements out.
+class CalibrationCollector {
+public:
+  /// `nominal`: the camera's configured pose, used only to mask and to detect.
+  CalibrationCollector(const CameraConfig& nominal, const VisionConfig& vision);
+  ~CalibrationCollector();
+  CalibrationCollector(CalibrationCollector&&) noexcept;
+  CalibrationCollector& operator=(CalibrationCollector&&) noexcept;
+
+  /// Folds in one frame; returns false (with the detector's reason in `error`) on a frame
+  /// that does not match the configured camera.
+  bool add(const RgbdFrame& frame, std::string* error = nullptr);
+  /// Enough of every quantity: plane_samples planes and ball_samples of each ball colour.
+  bool done() const;
+  /// E.g. "planes 40/150, green 38/150, orange 40/150, blue 12/150".
+  std::string progress() const;
+  const CalibrationMeasurements& measurements() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 } // namespace gk

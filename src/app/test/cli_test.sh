@@ -3,15 +3,8 @@
 # Usage: cli_test.sh /path/to/goalkeeper
 set -u
 gk=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-check() {  # check NAME CONDITION-COMMAND...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
+# shellcheck source=check.sh
+. "$(dirname "$0")/check.sh"
 
 # An unknown key in a file: exit 2, and the message names the file, line and key.
 printf 'planner:\n  outer_radiuss: 0.2\n' >"$tmp/bad.yaml"

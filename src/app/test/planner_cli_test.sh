@@ -2,15 +2,8 @@
 # `goalkeeper bench planner` and `goalkeeper eval-prediction` end to end.
 set -u
 gk="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-check() {
-  local what="$1"
-  shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
-}
+# shellcheck source=check.sh
+. "$(dirname "$0")/check.sh"
 
 "$gk" bench planner --shots 12 --jobs 2 --json "$tmp/bp.json" >"$tmp/out" 2>"$tmp/err"
 check "bench planner exits 0" test $? -eq 0
@@ -62,5 +55,4 @@ awk 'BEGIN { for (k = 0; k < 30; k++) printf "%.4f,1.0,0.0\n", k / 60 }' >"$tmp/
 check "nothing scored exits 1" test $? -eq 1
 check "nothing scored is explained" grep -q "no moment where both predictors" "$tmp/err"
 
-echo "$passed passed, $failed failed"
-test "$failed" -eq 0
+finish

@@ -3,19 +3,12 @@
 # Usage: servo_cli_test.sh /path/to/goalkeeper
 set -u
 gk=$1
-tmp=$(mktemp -d)
 emu_pid=""
-cleanup() {
+# shellcheck source=check.sh
+. "$(dirname "$0")/check.sh"
+cleanup_extra() {
   [ -n "$emu_pid" ] && kill "$emu_pid" 2>/dev/null && wait "$emu_pid" 2>/dev/null
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-passed=0
-failed=0
-check() {  # check NAME CONDITION-COMMAND...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
+  return 0
 }
 
 # Generous timeouts: the emulator is a thread on a shared (and maybe sanitised)
