@@ -310,3 +310,8 @@ sim:
     sun_patches: 0  # sunlit felt patches (depth holes); 0 = off
     sun_radius: 0.25  # m, radius of a sunlit patch
     sun_brightness: 3.0  # colour gain of sunlit felt
+
+# transport between the vision, planner and arm processes
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=0"  # LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)
+  peer_timeout: 1.0  # s without a peer's message before it counts as gone

@@ -8,6 +8,9 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libbox2d-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   liblz4-dev libopencv-dev libpcl-dev
+  # LCM (the processes' transport, lcm-gen for the message types, lcm-logger/-logplayer/-spy);
+  # Debian's lcm.pc requires glib's development files, which liblcm-dev does not pull in.
+  liblcm-dev liblcm-bin libglib2.0-dev
   # The `fuzz` preset: clang++ with -fsanitize=fuzzer, whose libFuzzer runtime
   # (libclang_rt.fuzzer) Debian 12 ships in libclang-rt-14-dev, not in clang itself.
   clang libclang-rt-14-dev

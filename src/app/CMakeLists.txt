@@ -1,7 +1,8 @@
 add_executable(goalkeeper main.cpp command_io.cpp sim_command.cpp bench_vision.cpp bench_planner.cpp eval_prediction.cpp
-               servo_command.cpp calibrate_command.cpp)
+               servo_command.cpp calibrate_command.cpp planner_command.cpp)
 target_include_directories(goalkeeper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel CLI11::CLI11 spdlog::spdlog fmt::fmt yaml-cpp)
+target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel gk::processes CLI11::CLI11 spdlog::spdlog
+                                         fmt::fmt yaml-cpp)
 # The report's PCL/OpenCV pipeline for `bench vision`, where it was built (GK_HAVE_REFERENCE).
 if(TARGET gk_vision_reference)
   target_link_libraries(goalkeeper PRIVATE gk_vision_reference)

@@ -60,4 +60,13 @@ struct EvalPredictionOptions {
 /// `goalkeeper eval-prediction`: a recorded track through each predictor.
 int runEvalPrediction(const EvalPredictionOptions& options);
 
+struct ProcessOptions {
+  ConfigOptions config;
+  std::string lcm_url;             ///< --lcm-url; empty for the configuration's lcm.url.
+  double seconds = 0.0;            ///< --seconds: run this long, then stop (0: until Ctrl-C / SIGTERM).
+};
+
+/// `goalkeeper planner`: the central planner as an LCM process.
+int runPlannerProcess(const ProcessOptions& options);
+
 } // namespace gk::app

@@ -121,6 +121,13 @@ int main(int argc, char** argv) {
   cal_check->add_option("--truth-config", cal.truth_config_path,
                         "configuration with the cameras' true poses, rendered from (default: --config's)");
 
+  gk::app::ProcessOptions planner_proc;
+  CLI::App* planner_cmd = app.add_subcommand(
+      "planner", "the central planner as its own process: detections and arm status in over LCM, plan and world out");
+  addConfigOptions(planner_cmd, planner_proc.config);
+  planner_cmd->add_option("--lcm-url", planner_proc.lcm_url, "LCM provider URL (default: lcm.url, multicast TTL 0)");
+  planner_cmd->add_option("--seconds", planner_proc.seconds, "stop after this long (default: until Ctrl-C)");
+
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
@@ -137,6 +144,7 @@ int main(int argc, char** argv) {
   if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
   if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
   if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
+  if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
   if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
   if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
   if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);

@@ -11,6 +11,22 @@
 
 namespace gk {
 
+/// The processes' transport (report Fig. 3: vision, planner and arm over LCM).
+struct LcmConfig {
+  /// LCM provider URL. Multicast with TTL 0 by default: nothing leaves this machine until
+  /// the user raises the TTL (ttl=1 reaches the local network, e.g. a laptop and the robot).
+  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  /// Seconds without a message from a peer after which a process says it has gone (and
+  /// keeps running, waiting for it).
+  double peer_timeout = 1.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)");
+    v.value("peer_timeout", peer_timeout, Range{0.05, 60.0}, "s without a peer's message before it counts as gone");
+  }
+};
+
 struct Config {
   CameraConfig camera;
   /// Cameras besides `camera`, each with its own name and pose in frame W.
@@ -19,6 +35,7 @@ struct Config {
   PlannerConfig planner;
   ArmConfig arm;
   SimConfig sim;
+  LcmConfig lcm;
 
   template <class V>
   void visit(V& v) {
@@ -28,6 +45,7 @@ struct Config {
     v.section("planner", planner, "central planner");
     v.section("arm", arm, "arm geometry, servos and controller");
     v.section("sim", sim, "simulator");
+    v.section("lcm", lcm, "transport between the vision, planner and arm processes");
   }
 };
 

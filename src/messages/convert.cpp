@@ -1,0 +1,296 @@
+#include "gk/messages/convert.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "gklcm/arm_plan_t.hpp"
+#include "gklcm/arm_status_t.hpp"
+#include "gklcm/calibration_t.hpp"
+#include "gklcm/detections_t.hpp"
+#include "gklcm/world_state_t.hpp"
+
+namespace gk::msg {
+namespace {
+
+template <class M>
+std::vector<std::uint8_t> encode(const M& m) {
+  std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+
+/// Decodes the LCM bytes of M, or says why not.
+template <class M>
+std::optional<M> decodeRaw(const void* data, std::size_t size, const char* type, std::string& error) {
+  if (!data || size == 0) {
+    error = fmt::format("{}: empty message", type);
+    return std::nullopt;
+  }
+  if (size > kMaxMessageBytes) {
+    error = fmt::format("{}: {} bytes, more than the {} any message of ours needs", type, size, kMaxMessageBytes);
+    return std::nullopt;
+  }
+  M m;
+  const int used = m.decode(data, 0, static_cast<int>(size));
+  if (used < 0) {
+    error = fmt::format("{}: {} bytes do not decode (wrong type, truncated or corrupt)", type, size);
+    return std::nullopt;
+  }
+  return m;
+}
+
+bool finite(double x) { return std::isfinite(x); }
+
+template <std::size_t N>
+bool allFinite(const double (&a)[N]) {
+  for (const double x : a)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+std::optional<BallColor> colourOf(std::int8_t c) {
+  if (c < 0 || c > 2) return std::nullopt;
+  return static_cast<BallColor>(c);
+}
+
+} // namespace
+
+std::vector<std::uint8_t> encodeDetections(const DetectionFrame& frame, std::int64_t utime) {
+  gklcm::detections_t m;
+  m.utime = utime;
+  m.camera = frame.camera;
+  m.frame_number = frame.frame_number;
+  m.t_exposure = frame.t_exposure;
+  for (const Detection& d : frame.balls) {
+    gklcm::ball_detection_t b;
+    b.color = static_cast<std::int8_t>(d.color);
+    for (int i = 0; i < 3; ++i) b.p_W[i] = d.p_W[i];
+    b.quality = d.quality;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) b.cov_W[3 * r + c] = d.cov_W(r, c);
+    m.balls.push_back(b);
+  }
+  m.num_balls = static_cast<std::int32_t>(m.balls.size());
+  return encode(m);
+}
+
+Decoded<DetectionFrame> decodeDetections(const void* data, std::size_t size) {
+  Decoded<DetectionFrame> out;
+  const std::optional<gklcm::detections_t> m = decodeRaw<gklcm::detections_t>(data, size, "detections_t", out.error);
+  if (!m) return out;
+  if (m->num_balls < 0 || m->num_balls > kMaxBalls) {
+    out.error = fmt::format("detections_t: num_balls {} is outside 0..{}", m->num_balls, kMaxBalls);
+    return out;
+  }
+  if (!finite(m->t_exposure)) {
+    out.error = "detections_t: t_exposure is not finite";
+    return out;
+  }
+  DetectionFrame f;
+  f.camera = m->camera;
+  f.frame_number = m->frame_number;
+  f.t_exposure = m->t_exposure;
+  for (std::size_t i = 0; i < m->balls.size(); ++i) {
+    const gklcm::ball_detection_t& b = m->balls[i];
+    const std::optional<BallColor> c = colourOf(b.color);
+    if (!c) {
+      out.error = fmt::format("detections_t: balls[{}].color {} is not 0 (green), 1 (blue) or 2 (orange)", i, b.color);
+      return out;
+    }
+    if (!allFinite(b.p_W) || !allFinite(b.cov_W) || !finite(b.quality)) {
+      out.error = fmt::format("detections_t: balls[{}] has a value that is not finite", i);
+      return out;
+    }
+    Detection d;
+    d.color = *c;
+    d.p_W = Vec3(b.p_W[0], b.p_W[1], b.p_W[2]);
+    d.quality = b.quality;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) d.cov_W(r, col) = b.cov_W[3 * r + col];
+    f.balls.push_back(d);
+  }
+  out.value = std::move(f);
+  return out;
+}
+
+namespace {
+
+gklcm::arm_plan_t planMessage(const Plan& plan, std::int64_t utime) {
+  gklcm::arm_plan_t m{};
+  m.utime = utime;
+  m.has_target = plan.target.has_value();
+  if (plan.target) {
+    m.paddle_p[0] = plan.target->paddle.p.x();
+    m.paddle_p[1] = plan.target->paddle.p.y();
+    m.paddle_theta = plan.target->paddle.theta;
+    m.ball_id = plan.target->ball_id;
+    m.t_arrival = plan.target->t_arrival;
+  }
+  return m;
+}
+
+std::optional<Plan> planOf(const gklcm::arm_plan_t& m, std::string& error) {
+  Plan p;
+  if (!m.has_target) return p;
+  if (!allFinite(m.paddle_p) || !finite(m.paddle_theta) || !finite(m.t_arrival)) {
+    error = "arm_plan_t: the paddle target is not finite";
+    return std::nullopt;
+  }
+  p.target = PlanTarget{Pose2{Vec2(m.paddle_p[0], m.paddle_p[1]), m.paddle_theta}, m.ball_id, m.t_arrival};
+  return p;
+}
+
+} // namespace
+
+std::vector<std::uint8_t> encodePlan(const Plan& plan, std::int64_t utime) { return encode(planMessage(plan, utime)); }
+
+Decoded<Plan> decodePlan(const void* data, std::size_t size) {
+  Decoded<Plan> out;
+  const std::optional<gklcm::arm_plan_t> m = decodeRaw<gklcm::arm_plan_t>(data, size, "arm_plan_t", out.error);
+  if (m) out.value = planOf(*m, out.error);
+  return out;
+}
+
+std::vector<std::uint8_t> encodeWorld(const WorldState& world, std::int64_t utime) {
+  gklcm::world_state_t m{};
+  m.utime = utime;
+  m.t = world.t;
+  for (const TrackSummary& s : world.balls) {
+    gklcm::tracked_ball_t b{};
+    b.id = s.id;
+    b.color = static_cast<std::int8_t>(s.color);
+    b.odds = s.odds;
+    b.confirmed = s.confirmed;
+    b.t = s.t;
+    b.p[0] = s.p.x();
+    b.p[1] = s.p.y();
+    b.v[0] = s.v.x();
+    b.v[1] = s.v.y();
+    b.decel = s.decel;
+    b.has_goal_line_y = s.goal_line_y.has_value();
+    b.goal_line_y = s.goal_line_y.value_or(0.0);
+    m.balls.push_back(b);
+  }
+  m.num_balls = static_cast<std::int32_t>(m.balls.size());
+  m.plan = planMessage(world.plan, utime);
+  return encode(m);
+}
+
+Decoded<WorldState> decodeWorld(const void* data, std::size_t size) {
+  Decoded<WorldState> out;
+  const std::optional<gklcm::world_state_t> m = decodeRaw<gklcm::world_state_t>(data, size, "world_state_t", out.error);
+  if (!m) return out;
+  if (m->num_balls < 0 || m->num_balls > kMaxBalls) {
+    out.error = fmt::format("world_state_t: num_balls {} is outside 0..{}", m->num_balls, kMaxBalls);
+    return out;
+  }
+  WorldState w;
+  w.t = m->t;
+  for (std::size_t i = 0; i < m->balls.size(); ++i) {
+    const gklcm::tracked_ball_t& b = m->balls[i];
+    const std::optional<BallColor> c = colourOf(b.color);
+    if (!c || !allFinite(b.p) || !allFinite(b.v) || !finite(b.t) || !finite(b.odds) || !finite(b.decel)) {
+      out.error = fmt::format("world_state_t: balls[{}] has an unknown colour or a value that is not finite", i);
+      return out;
+    }
+    TrackSummary s;
+    s.id = b.id;
+    s.color = *c;
+    s.odds = b.odds;
+    s.confirmed = b.confirmed;
+    s.t = b.t;
+    s.p = Vec2(b.p[0], b.p[1]);
+    s.v = Vec2(b.v[0], b.v[1]);
+    s.decel = b.decel;
+    if (b.has_goal_line_y) s.goal_line_y = b.goal_line_y;
+    w.balls.push_back(s);
+  }
+  const std::optional<Plan> plan = planOf(m->plan, out.error);
+  if (!plan) return out;
+  w.plan = *plan;
+  out.value = std::move(w);
+  return out;
+}
+
+std::vector<std::uint8_t> encodeArmStatus(const ArmStatus& status, double t, std::int64_t utime) {
+  gklcm::arm_status_t m{};
+  m.utime = utime;
+  m.t = t;
+  m.code = static_cast<std::int8_t>(status.code);
+  for (int j = 0; j < 3; ++j) {
+    m.q_present[j] = status.q_present[j];
+    m.q_goal[j] = status.q_goal[j];
+  }
+  m.way = static_cast<std::int8_t>(status.way);
+  m.detail = !status.detail.empty() ? status.detail : status.bus.detail;
+  return encode(m);
+}
+
+Decoded<TimedArmStatus> decodeArmStatus(const void* data, std::size_t size) {
+  Decoded<TimedArmStatus> out;
+  const std::optional<gklcm::arm_status_t> m = decodeRaw<gklcm::arm_status_t>(data, size, "arm_status_t", out.error);
+  if (!m) return out;
+  if (m->code < 0 || m->code > static_cast<std::int8_t>(ArmStatusCode::BusError)) {
+    out.error = fmt::format("arm_status_t: code {} is not a status (0..5)", m->code);
+    return out;
+  }
+  if (!allFinite(m->q_present) || !allFinite(m->q_goal) || !finite(m->t)) {
+    out.error = "arm_status_t: a joint angle or the time is not finite";
+    return out;
+  }
+  TimedArmStatus s;
+  s.t = m->t;
+  s.status.code = static_cast<ArmStatusCode>(m->code);
+  for (int j = 0; j < 3; ++j) {
+    s.status.q_present[j] = m->q_present[j];
+    s.status.q_goal[j] = m->q_goal[j];
+  }
+  s.status.way = m->way;
+  s.status.detail = m->detail;
+  out.value = std::move(s);
+  return out;
+}
+
+std::vector<std::uint8_t> encodeCalibration(const std::string& camera, const CalibrationResult& r, std::int64_t utime) {
+  gklcm::calibration_t m{};
+  m.utime = utime;
+  m.camera = camera;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.rotation[3 * i + j] = r.R_WC(i, j);
+  for (int i = 0; i < 3; ++i) m.translation[i] = r.p_WC[i];
+  m.height = r.plane_height;
+  m.roll = r.roll;
+  m.pitch = r.pitch;
+  m.yaw = r.yaw;
+  return encode(m);
+}
+
+Decoded<CameraCalibration> decodeCalibration(const void* data, std::size_t size) {
+  Decoded<CameraCalibration> out;
+  const std::optional<gklcm::calibration_t> m = decodeRaw<gklcm::calibration_t>(data, size, "calibration_t", out.error);
+  if (!m) return out;
+  if (!allFinite(m->rotation) || !allFinite(m->translation) || !finite(m->height) || !finite(m->roll) ||
+      !finite(m->pitch) || !finite(m->yaw)) {
+    out.error = "calibration_t: a value is not finite";
+    return out;
+  }
+  CameraCalibration c;
+  c.camera = m->camera;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c.result.R_WC(i, j) = m->rotation[3 * i + j];
+  if (std::abs(c.result.R_WC.determinant() - 1.0) > 1e-6) {
+    out.error = fmt::format("calibration_t: rotation has determinant {:.6f}, not 1", c.result.R_WC.determinant());
+    return out;
+  }
+  c.result.p_WC = Vec3(m->translation[0], m->translation[1], m->translation[2]);
+  c.result.plane_height = m->height;
+  c.result.roll = m->roll;
+  c.result.pitch = m->pitch;
+  c.result.yaw = m->yaw;
+  out.value = std::move(c);
+  return out;
+}
+
+} // namespace gk::msg

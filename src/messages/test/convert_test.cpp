@@ -1,0 +1,147 @@
+#include "gk/messages/convert.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "gk/common/rng.hpp"
+#include "gklcm/detections_t.hpp"
+
+namespace gk::msg {
+namespace {
+
+DetectionFrame sampleFrame() {
+  DetectionFrame f;
+  f.camera = "front";
+  f.frame_number = 42;
+  f.t_exposure = 1.2345;
+  Detection d;
+  d.color = BallColor::Orange;
+  d.p_W = Vec3(1.5, -0.25, 0.021);
+  d.quality = 0.9;
+  d.cov_W << 1e-6, 2e-7, 0, 2e-7, 3e-6, 0, 0, 0, 4e-6;
+  f.balls.push_back(d);
+  d.color = BallColor::Blue;
+  d.p_W = Vec3(0.7, 0.1, 0.02);
+  f.balls.push_back(d);
+  return f;
+}
+
+// Detections go out and come back bit for bit.
+TEST(Messages, DetectionsRoundTrip) {
+  const DetectionFrame f = sampleFrame();
+  const std::vector<std::uint8_t> bytes = encodeDetections(f, 123);
+  const Decoded<DetectionFrame> back = decodeDetections(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.value) << back.error;
+  EXPECT_EQ(back.value->camera, "front");
+  EXPECT_EQ(back.value->frame_number, 42);
+  EXPECT_EQ(back.value->t_exposure, 1.2345);
+  ASSERT_EQ(back.value->balls.size(), 2u);
+  EXPECT_EQ(back.value->balls[0].color, BallColor::Orange);
+  EXPECT_EQ(back.value->balls[0].p_W, f.balls[0].p_W);
+  EXPECT_EQ(back.value->balls[0].cov_W, f.balls[0].cov_W);
+  EXPECT_EQ(back.value->balls[1].color, BallColor::Blue);
+}
+
+// The plan, the world state, the arm status and a calibration round-trip too.
+TEST(Messages, OtherTypesRoundTrip) {
+  Plan plan{PlanTarget{Pose2{Vec2(0.15, -0.05), 0.3}, 7, 2.5}};
+  const auto p = encodePlan(plan, 1);
+  const Decoded<Plan> pb = decodePlan(p.data(), p.size());
+  ASSERT_TRUE(pb.value && pb.value->target) << pb.error;
+  EXPECT_EQ(pb.value->target->paddle.p, plan.target->paddle.p);
+  EXPECT_EQ(pb.value->target->ball_id, 7);
+  const auto empty = encodePlan(Plan{}, 1);
+  EXPECT_FALSE(decodePlan(empty.data(), empty.size()).value->target);
+
+  WorldState w;
+  w.t = 3.0;
+  TrackSummary s;
+  s.id = 4;
+  s.color = BallColor::Green;
+  s.confirmed = true;
+  s.p = Vec2(1.0, 0.2);
+  s.v = Vec2(-2.0, 0.1);
+  s.decel = 0.3;
+  s.goal_line_y = 0.05;
+  w.balls.push_back(s);
+  w.plan = plan;
+  const auto wb = encodeWorld(w, 2);
+  const Decoded<WorldState> wd = decodeWorld(wb.data(), wb.size());
+  ASSERT_TRUE(wd.value) << wd.error;
+  ASSERT_EQ(wd.value->balls.size(), 1u);
+  EXPECT_EQ(wd.value->balls[0].v, s.v);
+  EXPECT_EQ(*wd.value->balls[0].goal_line_y, 0.05);
+  EXPECT_EQ(wd.value->plan.target->paddle.theta, 0.3);
+
+  ArmStatus a;
+  a.code = ArmStatusCode::KeepOut;
+  a.q_present = {0.1, -0.2, 0.3};
+  a.q_goal = {0.2, -0.1, 0.0};
+  a.way = 2;
+  a.detail = "forearm 0.041 m from the shoulder axis";
+  const auto ab = encodeArmStatus(a, 9.5, 3);
+  const Decoded<TimedArmStatus> ad = decodeArmStatus(ab.data(), ab.size());
+  ASSERT_TRUE(ad.value) << ad.error;
+  EXPECT_EQ(ad.value->status.code, ArmStatusCode::KeepOut);
+  EXPECT_EQ(ad.value->status.q_present.elbow, -0.2);
+  EXPECT_EQ(ad.value->status.detail, a.detail);
+  EXPECT_EQ(ad.value->t, 9.5);
+
+  CalibrationResult r;
+  r.R_WC = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
+  r.p_WC = Vec3(-0.33, 0.0, 0.35);
+  r.pitch = 0.31;
+  const auto cb = encodeCalibration("front", r, 4);
+  const Decoded<CameraCalibration> cd = decodeCalibration(cb.data(), cb.size());
+  ASSERT_TRUE(cd.value) << cd.error;
+  EXPECT_EQ(cd.value->camera, "front");
+  EXPECT_EQ(cd.value->result.R_WC, r.R_WC);
+  EXPECT_EQ(cd.value->result.pitch, 0.31);
+}
+
+// Malformed input is refused with the reason, never a crash: truncations at every length,
+// random bytes, another type's bytes, an oversized buffer, bad values inside a valid encoding.
+TEST(Messages, MalformedIsRefused) {
+  const std::vector<std::uint8_t> good = encodeDetections(sampleFrame(), 5);
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    const Decoded<DetectionFrame> d = decodeDetections(good.data(), n);
+    EXPECT_FALSE(d.value) << "truncated to " << n << " bytes";
+    EXPECT_FALSE(d.error.empty());
+  }
+  Rng rng(4);
+  for (int k = 0; k < 2000; ++k) {
+    std::vector<std::uint8_t> junk(static_cast<std::size_t>(rng.uniform(1.0, 400.0)));
+    for (auto& b : junk) b = static_cast<std::uint8_t>(rng.uniform(0.0, 256.0));
+    const Decoded<DetectionFrame> d = decodeDetections(junk.data(), junk.size());
+    EXPECT_TRUE(d.value || !d.error.empty());
+  }
+  const auto plan = encodePlan(Plan{}, 1);
+  const Decoded<DetectionFrame> wrong = decodeDetections(plan.data(), plan.size());
+  EXPECT_FALSE(wrong.value);
+  EXPECT_NE(wrong.error.find("detections_t"), std::string::npos) << wrong.error;
+
+  std::vector<std::uint8_t> huge(kMaxMessageBytes + 1, 0);
+  EXPECT_NE(decodeDetections(huge.data(), huge.size()).error.find("more than"), std::string::npos);
+
+  DetectionFrame nan = sampleFrame();
+  nan.balls[1].p_W.y() = std::numeric_limits<double>::quiet_NaN();
+  const auto nb = encodeDetections(nan, 1);
+  EXPECT_NE(decodeDetections(nb.data(), nb.size()).error.find("balls[1]"), std::string::npos);
+
+  gklcm::detections_t m;
+  m.utime = 0;
+  m.frame_number = 0;
+  m.t_exposure = 0.0;
+  gklcm::ball_detection_t b{};
+  b.color = 7;
+  m.balls.push_back(b);
+  m.num_balls = 1;
+  std::vector<std::uint8_t> bad(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(bad.data(), 0, static_cast<int>(bad.size()));
+  EXPECT_NE(decodeDetections(bad.data(), bad.size()).error.find("color 7"), std::string::npos);
+}
+
+} // namespace
+} // namespace gk::msg

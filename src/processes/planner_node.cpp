@@ -1,0 +1,78 @@
+#include "gk/processes/planner_node.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include "gk/messages/convert.hpp"
+#include "gk/planner/planner.hpp"
+
+namespace gk {
+
+PlannerNode::PlannerNode(const Config& config, lcm::LCM& lcm, std::function<double()> clock)
+    : config_(config), lcm_(lcm), clock_(std::move(clock)), planner_(makePlanner(config.planner, config.arm)) {
+  lcm_.subscribe(msg::kDetectionsChannel, &PlannerNode::onDetections, this);
+  lcm_.subscribe(msg::kArmStatusChannel, &PlannerNode::onArmStatus, this);
+}
+
+PlannerNode::~PlannerNode() = default;
+
+namespace {
+std::int64_t utimeNow() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+} // namespace
+
+void PlannerNode::onDetections(const lcm::ReceiveBuffer* rb, const std::string& channel) {
+  const msg::Decoded<DetectionFrame> d = msg::decodeDetections(rb->data, rb->data_size);
+  if (!d.value) {
+    ++stats_.rejected;
+    spdlog::warn("{}: message refused: {}", channel, d.error);
+    return;
+  }
+  const double now = clock_();
+  if (detections_gone_) spdlog::info("{}: detections are back", channel);
+  detections_gone_ = false;
+  last_detections_ = now;
+  const Plan plan = planner_->update(*d.value, now);
+  ++stats_.frames;
+  const std::int64_t utime = utimeNow();
+  const std::vector<std::uint8_t> p = msg::encodePlan(plan, utime);
+  lcm_.publish(msg::kPlanChannel, p.data(), static_cast<unsigned>(p.size()));
+  ++stats_.plans;
+  const std::vector<std::uint8_t> w = msg::encodeWorld(msg::WorldState{now, planner_->tracks(), plan}, utime);
+  lcm_.publish(msg::kWorldChannel, w.data(), static_cast<unsigned>(w.size()));
+}
+
+void PlannerNode::onArmStatus(const lcm::ReceiveBuffer* rb, const std::string& channel) {
+  const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(rb->data, rb->data_size);
+  if (!s.value) {
+    ++stats_.rejected;
+    spdlog::warn("{}: message refused: {}", channel, s.error);
+    return;
+  }
+  ++stats_.arm_status;
+  planner_->armState(s.value->status.q_present, s.value->t);
+}
+
+void PlannerNode::checkPeers() {
+  if (last_detections_ < 0.0 || detections_gone_) return;
+  const double silent = clock_() - last_detections_;
+  if (silent > config_.lcm.peer_timeout) {
+    detections_gone_ = true;
+    spdlog::warn("{}: no detections for {:.1f} s: is `goalkeeper vision` (or `sim --lcm`) running? Waiting.",
+                 msg::kDetectionsChannel, silent);
+  }
+}
+
+bool PlannerNode::spinOnce(double timeout) {
+  const int ms = static_cast<int>(std::lround(std::max(0.0, timeout) * 1000.0));
+  const int rc = lcm_.handleTimeout(ms);
+  checkPeers();
+  return rc >= 0;
+}
+
+} // namespace gk

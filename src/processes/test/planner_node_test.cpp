@@ -1,0 +1,82 @@
+#include "gk/processes/planner_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "gk/messages/convert.hpp"
+#include "gk/planner/ball_model.hpp"
+
+namespace gk {
+namespace {
+
+// A private multicast port per test (TTL 0: only this machine), so parallel tests do not hear each other.
+std::string url(int port) { return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0"; }
+
+struct Listener {
+  std::vector<Plan> plans;
+  std::vector<msg::WorldState> worlds;
+  void onPlan(const lcm::ReceiveBuffer* rb, const std::string&) {
+    const msg::Decoded<Plan> p = msg::decodePlan(rb->data, rb->data_size);
+    if (p.value) plans.push_back(*p.value);
+  }
+  void onWorld(const lcm::ReceiveBuffer* rb, const std::string&) {
+    const msg::Decoded<msg::WorldState> w = msg::decodeWorld(rb->data, rb->data_size);
+    if (w.value) worlds.push_back(*w.value);
+  }
+};
+
+// Detections in over LCM, a plan and a world state out for every frame; junk on the
+// detections channel is refused and counted, and the node keeps planning.
+TEST(PlannerNode, PlansOverLcm) {
+  Config config;
+  lcm::LCM bus(url(17667));
+  ASSERT_TRUE(bus.good()) << "no LCM multicast on this machine";
+  double now = 0.0;
+  PlannerNode node(config, bus, [&] { return now; });
+  lcm::LCM peer(url(17667));
+  Listener heard;
+  peer.subscribe(msg::kPlanChannel, &Listener::onPlan, &heard);
+  peer.subscribe(msg::kWorldChannel, &Listener::onWorld, &heard);
+
+  const RollingBall ball{0.0, Vec2(2.0, 0.1), Vec2(-2.5, 0.0), 0.3};
+  constexpr int kFrames = 20;
+  for (int k = 0; k < kFrames; ++k) {
+    DetectionFrame f;
+    f.camera = "front";
+    f.frame_number = k;
+    f.t_exposure = k / 60.0;
+    Detection d;
+    d.color = BallColor::Blue;
+    d.p_W = Vec3(ball.position(f.t_exposure).x(), ball.position(f.t_exposure).y(), 0.021);
+    d.cov_W = Mat3::Identity() * 1e-6;
+    f.balls.push_back(d);
+    now = f.t_exposure + 0.04;
+    const std::vector<std::uint8_t> bytes = msg::encodeDetections(f, k);
+    peer.publish(msg::kDetectionsChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    if (k == 10) {
+      const char junk[] = "not a detections_t";
+      peer.publish(msg::kDetectionsChannel, junk, sizeof junk);
+    }
+    node.spinOnce(0.2);
+    if (k == 10) node.spinOnce(0.2);
+    peer.handleTimeout(50);
+    peer.handleTimeout(10);
+  }
+  for (int i = 0; i < 10; ++i) peer.handleTimeout(20);
+  EXPECT_EQ(node.stats().frames, kFrames);
+  EXPECT_EQ(node.stats().rejected, 1);
+  ASSERT_EQ(heard.plans.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_FALSE(heard.worlds.empty());
+  EXPECT_EQ(heard.worlds.back().balls.size(), 1u);
+  ASSERT_TRUE(heard.plans.back().target);
+  EXPECT_NE(heard.plans.back().target->ball_id, 0) << "it goes for the ball";
+}
+
+} // namespace
+} // namespace gk
