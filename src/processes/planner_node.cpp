@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
+#include "spin.hpp"
 #include "gk/planner/planner.hpp"
 
 namespace gk {
@@ -69,10 +70,9 @@ void PlannerNode::checkPeers() {
 }
 
 bool PlannerNode::spinOnce(double timeout) {
-  const int ms = static_cast<int>(std::lround(std::max(0.0, timeout) * 1000.0));
-  const int rc = lcm_.handleTimeout(ms);
+  const bool ok = detail::spinLcm(lcm_, timeout);
   checkPeers();
-  return rc >= 0;
+  return ok;
 }
 
 } // namespace gk

@@ -19,11 +19,15 @@ struct LcmConfig {
   /// Seconds without a message from a peer after which a process says it has gone (and
   /// keeps running, waiting for it).
   double peer_timeout = 1.0;
+  /// Seconds without a plan after which the arm process sends the arm home (arm.home): a
+  /// planner that has gone must not leave the paddle wherever it last was.
+  double plan_timeout = 0.5;
 
   template <class V>
   void visit(V& v) {
     v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)");
     v.value("peer_timeout", peer_timeout, Range{0.05, 60.0}, "s without a peer's message before it counts as gone");
+    v.value("plan_timeout", plan_timeout, Range{0.01, 60.0}, "s without a plan before the arm goes home");
   }
 };
 

@@ -15,9 +15,6 @@
 namespace gk {
 namespace {
 
-// A private multicast port per test (TTL 0: only this machine), so parallel tests do not hear each other.
-std::string url(int port) { return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0"; }
-
 struct Listener {
   std::vector<Plan> plans;
   std::vector<msg::WorldState> worlds;
@@ -35,11 +32,13 @@ struct Listener {
 // detections channel is refused and counted, and the node keeps planning.
 TEST(PlannerNode, PlansOverLcm) {
   Config config;
-  lcm::LCM bus(url(17667));
-  ASSERT_TRUE(bus.good()) << "no LCM multicast on this machine";
+  // memq: LCM's in-process provider, so the test is deterministic (no sockets, no drops);
+  // the node and the test's peer share it.
+  lcm::LCM bus("memq://");
+  ASSERT_TRUE(bus.good());
   double now = 0.0;
   PlannerNode node(config, bus, [&] { return now; });
-  lcm::LCM peer(url(17667));
+  lcm::LCM& peer = bus;
   Listener heard;
   peer.subscribe(msg::kPlanChannel, &Listener::onPlan, &heard);
   peer.subscribe(msg::kWorldChannel, &Listener::onWorld, &heard);
@@ -63,12 +62,9 @@ TEST(PlannerNode, PlansOverLcm) {
       const char junk[] = "not a detections_t";
       peer.publish(msg::kDetectionsChannel, junk, sizeof junk);
     }
-    node.spinOnce(0.2);
-    if (k == 10) node.spinOnce(0.2);
-    peer.handleTimeout(50);
-    peer.handleTimeout(10);
+    node.spinOnce(0.0);
   }
-  for (int i = 0; i < 10; ++i) peer.handleTimeout(20);
+  node.spinOnce(0.0);
   EXPECT_EQ(node.stats().frames, kFrames);
   EXPECT_EQ(node.stats().rejected, 1);
   ASSERT_EQ(heard.plans.size(), static_cast<std::size_t>(kFrames));

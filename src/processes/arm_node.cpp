@@ -1,0 +1,58 @@
+#include "gk/processes/arm_node.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include "gk/messages/convert.hpp"
+#include "spin.hpp"
+
+namespace gk {
+
+ArmNode::ArmNode(const Config& config, lcm::LCM& lcm, ServoBus& bus)
+    : config_(config), lcm_(lcm), controller_(config.arm, bus) {
+  lcm_.subscribe(msg::kPlanChannel, &ArmNode::onPlan, this);
+}
+
+void ArmNode::onPlan(const lcm::ReceiveBuffer* rb, const std::string& channel) {
+  const msg::Decoded<Plan> p = msg::decodePlan(rb->data, rb->data_size);
+  if (!p.value) {
+    ++rejected_;
+    spdlog::warn("{}: message refused: {}", channel, p.error);
+    return;
+  }
+  plan_ = *p.value;
+  t_plan_received_ = t_now_;
+  ++plans_;
+}
+
+bool ArmNode::spinOnce(double timeout) { return detail::spinLcm(lcm_, timeout); }
+
+ArmStatus ArmNode::cycle(double t) {
+  t_now_ = t;
+  const bool stale = t_plan_received_ < 0.0 || t - t_plan_received_ > config_.lcm.plan_timeout;
+  ArmStatus status;
+  if (stale) {
+    if (!homing_ && t_plan_received_ >= 0.0)
+      spdlog::warn("{}: no plan for {:.2f} s: the arm goes home until the planner is back", msg::kPlanChannel,
+                   t - t_plan_received_);
+    homing_ = true;
+    const HomePose& h = config_.arm.home;
+    status = controller_.moveJoints(JointAngles{degToRad(h.shoulder_deg), degToRad(h.elbow_deg), degToRad(h.wrist_deg)});
+  } else {
+    if (homing_) spdlog::info("{}: plans are back", msg::kPlanChannel);
+    homing_ = false;
+    std::optional<Pose2> target;
+    if (plan_ && plan_->target) target = plan_->target->paddle;
+    status = controller_.cycle(target);
+  }
+  const std::int64_t utime =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const std::vector<std::uint8_t> bytes = msg::encodeArmStatus(status, t, utime);
+  lcm_.publish(msg::kArmStatusChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  return status;
+}
+
+} // namespace gk
