@@ -7,17 +7,16 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
-#include "spin.hpp"
 
 namespace gk {
 
 ArmNode::ArmNode(const Config& config, lcm::LCM& lcm, ServoBus& bus)
     : config_(config), lcm_(lcm), controller_(config.arm, bus) {
-  lcm_.subscribe(msg::kPlanChannel, &ArmNode::onPlan, this);
+  plan_sub_ = subscribeLcm<ArmNode, &ArmNode::onPlan>(lcm_, msg::kPlanChannel, this);
 }
 
-void ArmNode::onPlan(const lcm::ReceiveBuffer* rb, const std::string& channel) {
-  const msg::Decoded<Plan> p = msg::decodePlan(rb->data, rb->data_size);
+void ArmNode::onPlan(const void* data, std::size_t size, const std::string& channel) {
+  const msg::Decoded<Plan> p = msg::decodePlan(data, size);
   if (!p.value) {
     ++rejected_;
     spdlog::warn("{}: message refused: {}", channel, p.error);
@@ -28,7 +27,7 @@ void ArmNode::onPlan(const lcm::ReceiveBuffer* rb, const std::string& channel) {
   ++plans_;
 }
 
-bool ArmNode::spinOnce(double timeout) { return detail::spinLcm(lcm_, timeout); }
+bool ArmNode::spinOnce(double timeout) { return spinLcm(lcm_, timeout); }
 
 ArmStatus ArmNode::cycle(double t) {
   t_now_ = t;

@@ -7,15 +7,14 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
-#include "spin.hpp"
 #include "gk/planner/planner.hpp"
 
 namespace gk {
 
 PlannerNode::PlannerNode(const Config& config, lcm::LCM& lcm, std::function<double()> clock)
     : config_(config), lcm_(lcm), clock_(std::move(clock)), planner_(makePlanner(config.planner, config.arm)) {
-  lcm_.subscribe(msg::kDetectionsChannel, &PlannerNode::onDetections, this);
-  lcm_.subscribe(msg::kArmStatusChannel, &PlannerNode::onArmStatus, this);
+  detections_sub_ = subscribeLcm<PlannerNode, &PlannerNode::onDetections>(lcm_, msg::kDetectionsChannel, this);
+  arm_sub_ = subscribeLcm<PlannerNode, &PlannerNode::onArmStatus>(lcm_, msg::kArmStatusChannel, this);
 }
 
 PlannerNode::~PlannerNode() = default;
@@ -27,8 +26,8 @@ std::int64_t utimeNow() {
 }
 } // namespace
 
-void PlannerNode::onDetections(const lcm::ReceiveBuffer* rb, const std::string& channel) {
-  const msg::Decoded<DetectionFrame> d = msg::decodeDetections(rb->data, rb->data_size);
+void PlannerNode::onDetections(const void* data, std::size_t size, const std::string& channel) {
+  const msg::Decoded<DetectionFrame> d = msg::decodeDetections(data, size);
   if (!d.value) {
     ++stats_.rejected;
     spdlog::warn("{}: message refused: {}", channel, d.error);
@@ -48,8 +47,8 @@ void PlannerNode::onDetections(const lcm::ReceiveBuffer* rb, const std::string& 
   lcm_.publish(msg::kWorldChannel, w.data(), static_cast<unsigned>(w.size()));
 }
 
-void PlannerNode::onArmStatus(const lcm::ReceiveBuffer* rb, const std::string& channel) {
-  const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(rb->data, rb->data_size);
+void PlannerNode::onArmStatus(const void* data, std::size_t size, const std::string& channel) {
+  const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(data, size);
   if (!s.value) {
     ++stats_.rejected;
     spdlog::warn("{}: message refused: {}", channel, s.error);
@@ -70,7 +69,7 @@ void PlannerNode::checkPeers() {
 }
 
 bool PlannerNode::spinOnce(double timeout) {
-  const bool ok = detail::spinLcm(lcm_, timeout);
+  const bool ok = spinLcm(lcm_, timeout);
   checkPeers();
   return ok;
 }

@@ -10,10 +10,7 @@
 #include "gk/config/config.hpp"
 #include "gk/planner/planner.hpp"
 
-namespace lcm {
-class LCM;
-class ReceiveBuffer;
-} // namespace lcm
+#include "gk/processes/lcm_subscribe.hpp"
 
 namespace gk {
 
@@ -35,7 +32,7 @@ public:
   long plansReceived() const { return plans_; } ///< Plans taken.
 
 private:
-  void onPlan(const lcm::ReceiveBuffer* rb, const std::string& channel);
+  void onPlan(const void* data, std::size_t size, const std::string& channel);
 
   Config config_;
   lcm::LCM& lcm_;
@@ -46,6 +43,7 @@ private:
   bool homing_ = false;
   long rejected_ = 0;
   long plans_ = 0;
+  LcmSubscription plan_sub_;
 };
 
 } // namespace gk

@@ -9,10 +9,7 @@
 
 #include "gk/config/config.hpp"
 
-namespace lcm {
-class LCM;
-class ReceiveBuffer;
-} // namespace lcm
+#include "gk/processes/lcm_subscribe.hpp"
 
 namespace gk {
 
@@ -40,8 +37,8 @@ public:
   const Stats& stats() const { return stats_; }
 
 private:
-  void onDetections(const lcm::ReceiveBuffer* rb, const std::string& channel);
-  void onArmStatus(const lcm::ReceiveBuffer* rb, const std::string& channel);
+  void onDetections(const void* data, std::size_t size, const std::string& channel);
+  void onArmStatus(const void* data, std::size_t size, const std::string& channel);
   void checkPeers();
 
   Config config_;
@@ -51,6 +48,8 @@ private:
   Stats stats_;
   double last_detections_ = -1.0; ///< Seconds, clock_; negative before any.
   bool detections_gone_ = false;
+  LcmSubscription detections_sub_;
+  LcmSubscription arm_sub_;
 };
 
 } // namespace gk

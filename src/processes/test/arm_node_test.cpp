@@ -12,8 +12,8 @@ namespace {
 
 struct StatusListener {
   std::vector<msg::TimedArmStatus> heard;
-  void on(const lcm::ReceiveBuffer* rb, const std::string&) {
-    const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(rb->data, rb->data_size);
+  void on(const void* data, std::size_t size, const std::string&) {
+    const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(data, size);
     if (s.value) heard.push_back(*s.value);
   }
 };
@@ -34,7 +34,7 @@ TEST(ArmNode, FollowsPlansAndGoesHomeWithout) {
   }
   ArmNode node(config, bus_lcm, servos);
   StatusListener status;
-  peer.subscribe(msg::kArmStatusChannel, &StatusListener::on, &status);
+  const LcmSubscription sub = subscribeLcm<StatusListener, &StatusListener::on>(peer, msg::kArmStatusChannel, &status);
 
   const Pose2 target{Vec2(0.16, 0.05), 0.0};
   const auto send_plan = [&] {

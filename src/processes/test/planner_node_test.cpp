@@ -18,12 +18,12 @@ namespace {
 struct Listener {
   std::vector<Plan> plans;
   std::vector<msg::WorldState> worlds;
-  void onPlan(const lcm::ReceiveBuffer* rb, const std::string&) {
-    const msg::Decoded<Plan> p = msg::decodePlan(rb->data, rb->data_size);
+  void onPlan(const void* data, std::size_t size, const std::string&) {
+    const msg::Decoded<Plan> p = msg::decodePlan(data, size);
     if (p.value) plans.push_back(*p.value);
   }
-  void onWorld(const lcm::ReceiveBuffer* rb, const std::string&) {
-    const msg::Decoded<msg::WorldState> w = msg::decodeWorld(rb->data, rb->data_size);
+  void onWorld(const void* data, std::size_t size, const std::string&) {
+    const msg::Decoded<msg::WorldState> w = msg::decodeWorld(data, size);
     if (w.value) worlds.push_back(*w.value);
   }
 };
@@ -40,8 +40,8 @@ TEST(PlannerNode, PlansOverLcm) {
   PlannerNode node(config, bus, [&] { return now; });
   lcm::LCM& peer = bus;
   Listener heard;
-  peer.subscribe(msg::kPlanChannel, &Listener::onPlan, &heard);
-  peer.subscribe(msg::kWorldChannel, &Listener::onWorld, &heard);
+  const LcmSubscription plans = subscribeLcm<Listener, &Listener::onPlan>(peer, msg::kPlanChannel, &heard);
+  const LcmSubscription worlds = subscribeLcm<Listener, &Listener::onWorld>(peer, msg::kWorldChannel, &heard);
 
   const RollingBall ball{0.0, Vec2(2.0, 0.1), Vec2(-2.5, 0.0), 0.3};
   constexpr int kFrames = 20;
