@@ -4,7 +4,6 @@
 // measurements; `calibrate check` compares what several cameras see of the same balls.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <optional>
 

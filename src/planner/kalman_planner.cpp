@@ -35,24 +35,19 @@ Plan planOf(const std::optional<Intercept>& x) {
 
 KalmanPlanner::KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach)
     : config_(config), arm_(arm), tracker_(config.tracker, config.filter), intercept_(config, std::move(reach)),
-      q_arm_(readyJoints(arm)), q_ready_(q_arm_) {}
+      q_ready_(readyJoints(arm)), arm_state_{q_ready_} {}
 
-namespace {
-
-/// Joint velocities (rad/s) from two arm states 0..0.1 s apart; zero otherwise.
-JointAngles velocityOf(const JointAngles& q0, double t0, const JointAngles& q1, double t1) {
-  const double dt = t1 - t0;
-  if (t0 < 0.0 || !(dt > 1e-6) || dt > 0.1) return {};
-  return {(q1.shoulder - q0.shoulder) / dt, (q1.elbow - q0.elbow) / dt, (q1.wrist - q0.wrist) / dt};
+void ArmEstimate::report(const JointAngles& q_present, double t_now) {
+  const double dt = t_now - t;
+  w = t >= 0.0 && dt > 1e-6 && dt <= 0.1
+          ? JointAngles{(q_present.shoulder - q.shoulder) / dt, (q_present.elbow - q.elbow) / dt,
+                        (q_present.wrist - q.wrist) / dt}
+          : JointAngles{};
+  q = q_present;
+  t = t_now;
 }
 
-} // namespace
-
-void KalmanPlanner::armState(const JointAngles& q_present, double t) {
-  w_arm_ = velocityOf(q_arm_, t_arm_, q_present, t);
-  q_arm_ = q_present;
-  t_arm_ = t;
-}
+void KalmanPlanner::armState(const JointAngles& q_present, double t) { arm_state_.report(q_present, t); }
 
 void KalmanPlanner::reset() {
   tracker_.reset();
@@ -60,9 +55,7 @@ void KalmanPlanner::reset() {
   threats_.clear();
   last_.reset();
   met_.clear();
-  q_arm_ = q_ready_;
-  w_arm_ = {};
-  t_arm_ = -1.0;
+  arm_state_ = ArmEstimate{q_ready_};
 }
 
 Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
@@ -107,7 +100,7 @@ Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
   }
   const InterceptRule rule =
       config_.intercept.choice == InterceptChoice::Earliest ? InterceptRule::EarliestBall : InterceptRule::SoonestArm;
-  const std::optional<Intercept> x = intercept_.plan(threats_, q_arm_, now, rule, &w_arm_);
+  const std::optional<Intercept> x = intercept_.plan(threats_, arm_state_.q, now, rule, &arm_state_.w);
   last_ = x;
   if (!x) return readyPlan(arm_);
   return planOf(x);
@@ -136,23 +129,17 @@ std::vector<TrackSummary> KalmanPlanner::tracks() const {
 }
 
 OraclePlanner::OraclePlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach)
-    : config_(config), intercept_(config, std::move(reach)), q_arm_(readyJoints(arm)), q_ready_(q_arm_),
+    : config_(config), intercept_(config, std::move(reach)), q_ready_(readyJoints(arm)), arm_state_{q_ready_},
       ready_{Vec2(arm.ready.x, arm.ready.y), degToRad(arm.ready.heading_deg)} {}
 
-void OraclePlanner::armState(const JointAngles& q_present, double t) {
-  w_arm_ = velocityOf(q_arm_, t_arm_, q_present, t);
-  q_arm_ = q_present;
-  t_arm_ = t;
-}
+void OraclePlanner::armState(const JointAngles& q_present, double t) { arm_state_.report(q_present, t); }
 
 void OraclePlanner::reset() {
   balls_.clear();
   done_.clear();
   plan_.reset();
   intercept_.reset();
-  q_arm_ = q_ready_;
-  w_arm_ = {};
-  t_arm_ = -1.0;
+  arm_state_ = ArmEstimate{q_ready_};
 }
 
 void OraclePlanner::replan(double now) {
@@ -165,7 +152,7 @@ void OraclePlanner::replan(double now) {
     if (t_line && *t_line < now) continue;
     threats.push_back(Threat{b.id, b.path, b.path.p0});
   }
-  plan_ = intercept_.plan(threats, q_arm_, now, InterceptRule::SoonestArm, &w_arm_);
+  plan_ = intercept_.plan(threats, arm_state_.q, now, InterceptRule::SoonestArm, &arm_state_.w);
 }
 
 Plan OraclePlanner::current() const {

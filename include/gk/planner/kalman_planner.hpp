@@ -10,6 +10,16 @@
 
 namespace gk {
 
+/// The arm as a planner knows it from Planner::armState: the last joint angles reported
+/// and their rates.
+struct ArmEstimate {
+  JointAngles q{};  ///< Radians, the last report (the ready pose until told).
+  JointAngles w{};  ///< Rad/s, from the last two reports when 0..0.1 s apart; zero otherwise.
+  double t = -1.0;  ///< Seconds, when q held; negative before any report.
+
+  void report(const JointAngles& q_present, double t_now);
+};
+
 class KalmanPlanner final : public Planner {
 public:
   /// Throws std::invalid_argument on bad settings or a ready pose the arm cannot take.
@@ -29,10 +39,8 @@ private:
   ArmConfig arm_;
   KalmanTracker tracker_;
   InterceptPlanner intercept_;
-  JointAngles q_arm_{};   ///< Radians, latest arm state (the ready pose until told).
-  JointAngles w_arm_{};   ///< Rad/s, from the last two arm states.
-  double t_arm_ = -1.0;   ///< Seconds, when q_arm_ held; negative before any.
   JointAngles q_ready_{};
+  ArmEstimate arm_state_;
   std::vector<Threat> threats_;
   std::optional<Intercept> last_; ///< The intercept of the last update that had one.
   std::vector<int> met_;          ///< Tracks met by the paddle and gone off their path since.
@@ -58,10 +66,8 @@ private:
 
   PlannerConfig config_;
   InterceptPlanner intercept_;
-  JointAngles q_arm_{};
-  JointAngles w_arm_{};
-  double t_arm_ = -1.0;
   JointAngles q_ready_{};
+  ArmEstimate arm_state_;
   Pose2 ready_;
   std::vector<BallTruth> balls_;
   std::vector<int> done_;            ///< Ball ids whose contact time has passed.
