@@ -1,6 +1,8 @@
 #include "gk/messages/convert.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -9,6 +11,7 @@
 #include "gklcm/arm_status_t.hpp"
 #include "gklcm/calibration_t.hpp"
 #include "gklcm/detections_t.hpp"
+#include "gklcm/rgbd_frame_t.hpp"
 #include "gklcm/world_state_t.hpp"
 
 namespace gk::msg {
@@ -23,13 +26,14 @@ std::vector<std::uint8_t> encode(const M& m) {
 
 /// Decodes the LCM bytes of M, or says why not.
 template <class M>
-std::optional<M> decodeRaw(const void* data, std::size_t size, const char* type, std::string& error) {
+std::optional<M> decodeRaw(const void* data, std::size_t size, const char* type, std::string& error,
+                           std::size_t max_bytes = kMaxMessageBytes) {
   if (!data || size == 0) {
     error = fmt::format("{}: empty message", type);
     return std::nullopt;
   }
-  if (size > kMaxMessageBytes) {
-    error = fmt::format("{}: {} bytes, more than the {} any message of ours needs", type, size, kMaxMessageBytes);
+  if (size > max_bytes) {
+    error = fmt::format("{}: {} bytes, more than the {} any message of ours needs", type, size, max_bytes);
     return std::nullopt;
   }
   M m;
@@ -57,6 +61,11 @@ std::optional<BallColor> colourOf(std::int8_t c) {
 
 } // namespace
 
+std::int64_t utimeNow() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 std::vector<std::uint8_t> encodeDetections(const DetectionFrame& frame, std::int64_t utime) {
   gklcm::detections_t m;
   m.utime = utime;
@@ -79,6 +88,7 @@ std::vector<std::uint8_t> encodeDetections(const DetectionFrame& frame, std::int
 Decoded<DetectionFrame> decodeDetections(const void* data, std::size_t size) {
   Decoded<DetectionFrame> out;
   const std::optional<gklcm::detections_t> m = decodeRaw<gklcm::detections_t>(data, size, "detections_t", out.error);
+  if (m) out.utime = m->utime;
   if (!m) return out;
   if (m->num_balls < 0 || m->num_balls > kMaxBalls) {
     out.error = fmt::format("detections_t: num_balls {} is outside 0..{}", m->num_balls, kMaxBalls);
@@ -149,6 +159,7 @@ std::vector<std::uint8_t> encodePlan(const Plan& plan, std::int64_t utime) { ret
 Decoded<Plan> decodePlan(const void* data, std::size_t size) {
   Decoded<Plan> out;
   const std::optional<gklcm::arm_plan_t> m = decodeRaw<gklcm::arm_plan_t>(data, size, "arm_plan_t", out.error);
+  if (m) out.utime = m->utime;
   if (m) out.value = planOf(*m, out.error);
   return out;
 }
@@ -181,6 +192,7 @@ std::vector<std::uint8_t> encodeWorld(const WorldState& world, std::int64_t utim
 Decoded<WorldState> decodeWorld(const void* data, std::size_t size) {
   Decoded<WorldState> out;
   const std::optional<gklcm::world_state_t> m = decodeRaw<gklcm::world_state_t>(data, size, "world_state_t", out.error);
+  if (m) out.utime = m->utime;
   if (!m) return out;
   if (m->num_balls < 0 || m->num_balls > kMaxBalls) {
     out.error = fmt::format("world_state_t: num_balls {} is outside 0..{}", m->num_balls, kMaxBalls);
@@ -231,6 +243,7 @@ std::vector<std::uint8_t> encodeArmStatus(const ArmStatus& status, double t, std
 Decoded<TimedArmStatus> decodeArmStatus(const void* data, std::size_t size) {
   Decoded<TimedArmStatus> out;
   const std::optional<gklcm::arm_status_t> m = decodeRaw<gklcm::arm_status_t>(data, size, "arm_status_t", out.error);
+  if (m) out.utime = m->utime;
   if (!m) return out;
   if (m->code < 0 || m->code > static_cast<std::int8_t>(ArmStatusCode::BusError)) {
     out.error = fmt::format("arm_status_t: code {} is not a status (0..5)", m->code);
@@ -270,6 +283,7 @@ std::vector<std::uint8_t> encodeCalibration(const std::string& camera, const Cal
 Decoded<CameraCalibration> decodeCalibration(const void* data, std::size_t size) {
   Decoded<CameraCalibration> out;
   const std::optional<gklcm::calibration_t> m = decodeRaw<gklcm::calibration_t>(data, size, "calibration_t", out.error);
+  if (m) out.utime = m->utime;
   if (!m) return out;
   if (!allFinite(m->rotation) || !allFinite(m->translation) || !finite(m->height) || !finite(m->roll) ||
       !finite(m->pitch) || !finite(m->yaw)) {
@@ -290,6 +304,136 @@ Decoded<CameraCalibration> decodeCalibration(const void* data, std::size_t size)
   c.result.pitch = m->pitch;
   c.result.yaw = m->yaw;
   out.value = std::move(c);
+  return out;
+}
+
+} // namespace gk::msg
+
+namespace gk::msg {
+namespace {
+
+gklcm::intrinsics_t intrinsicsMsg(const Intrinsics& k) {
+  gklcm::intrinsics_t m;
+  m.width = k.width;
+  m.height = k.height;
+  m.fx = k.fx;
+  m.fy = k.fy;
+  m.cx = k.cx;
+  m.cy = k.cy;
+  return m;
+}
+
+std::optional<Intrinsics> intrinsicsOf(const gklcm::intrinsics_t& m, const char* field, std::string& error) {
+  // The same bounds as the configuration's camera intrinsics.
+  if (m.width < 16 || m.width > 8192 || m.height < 16 || m.height > 8192) {
+    error = fmt::format("rgbd_frame_t: {} is {}x{} pixels, outside 16..8192", field, m.width, m.height);
+    return std::nullopt;
+  }
+  if (!finite(m.fx) || !finite(m.fy) || !finite(m.cx) || !finite(m.cy) || m.fx <= 0.0 || m.fy <= 0.0) {
+    error = fmt::format("rgbd_frame_t: {} has a focal length that is not positive or a value that is not finite", field);
+    return std::nullopt;
+  }
+  Intrinsics k;
+  k.width = m.width;
+  k.height = m.height;
+  k.fx = m.fx;
+  k.fy = m.fy;
+  k.cx = m.cx;
+  k.cy = m.cy;
+  return k;
+}
+
+} // namespace
+
+std::vector<std::uint8_t> encodeFrame(const RgbdFrame& frame, std::int64_t utime) {
+  gklcm::rgbd_frame_t m;
+  m.utime = utime;
+  m.camera = frame.camera;
+  m.frame_number = frame.frame_number;
+  m.t_exposure = frame.t_exposure;
+  m.color_intrinsics = intrinsicsMsg(frame.color_intrinsics);
+  m.color_intrinsics.width = frame.color.width;
+  m.color_intrinsics.height = frame.color.height;
+  m.color.assign(frame.color.bgr.begin(), frame.color.bgr.end());
+  m.color_size = static_cast<std::int32_t>(m.color.size());
+  m.depth_intrinsics = intrinsicsMsg(frame.depth_intrinsics);
+  m.depth_intrinsics.width = frame.depth.width;
+  m.depth_intrinsics.height = frame.depth.height;
+  m.depth_scale = frame.depth_scale;
+  m.depth.resize(frame.depth.z.size() * 2);
+  for (std::size_t i = 0; i < frame.depth.z.size(); ++i) {
+    m.depth[2 * i] = static_cast<std::uint8_t>(frame.depth.z[i] & 0xffu);
+    m.depth[2 * i + 1] = static_cast<std::uint8_t>(frame.depth.z[i] >> 8);
+  }
+  m.depth_size = static_cast<std::int32_t>(m.depth.size());
+  const Mat3 R = frame.X_color_depth.linear();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.depth_to_color_rotation[3 * r + c] = R(r, c);
+  for (int i = 0; i < 3; ++i) m.depth_to_color_translation[i] = frame.X_color_depth.translation()[i];
+  return encode(m);
+}
+
+Decoded<RgbdFrame> decodeFrame(const void* data, std::size_t size) {
+  Decoded<RgbdFrame> out;
+  const std::optional<gklcm::rgbd_frame_t> m =
+      decodeRaw<gklcm::rgbd_frame_t>(data, size, "rgbd_frame_t", out.error, kMaxFrameBytes);
+  if (!m) return out;
+  out.utime = m->utime;
+  if (!finite(m->t_exposure)) {
+    out.error = "rgbd_frame_t: t_exposure is not finite";
+    return out;
+  }
+  const std::optional<Intrinsics> kc = intrinsicsOf(m->color_intrinsics, "color_intrinsics", out.error);
+  if (!kc) return out;
+  const std::optional<Intrinsics> kd = intrinsicsOf(m->depth_intrinsics, "depth_intrinsics", out.error);
+  if (!kd) return out;
+  const std::size_t color_bytes = static_cast<std::size_t>(kc->width) * static_cast<std::size_t>(kc->height) * 3u;
+  const std::size_t depth_bytes = static_cast<std::size_t>(kd->width) * static_cast<std::size_t>(kd->height) * 2u;
+  if (m->color.size() != color_bytes) {
+    out.error = fmt::format("rgbd_frame_t: color has {} bytes, {}x{} BGR8 needs {}", m->color.size(), kc->width,
+                            kc->height, color_bytes);
+    return out;
+  }
+  if (m->depth.size() != depth_bytes) {
+    out.error = fmt::format("rgbd_frame_t: depth has {} bytes, {}x{} uint16 needs {}", m->depth.size(), kd->width,
+                            kd->height, depth_bytes);
+    return out;
+  }
+  if (!finite(m->depth_scale) || m->depth_scale <= 0.0 || m->depth_scale > 1.0) {
+    out.error = fmt::format("rgbd_frame_t: depth_scale {} m per unit is not in (0, 1]", m->depth_scale);
+    return out;
+  }
+  if (!allFinite(m->depth_to_color_rotation) || !allFinite(m->depth_to_color_translation)) {
+    out.error = "rgbd_frame_t: the depth-to-colour extrinsics have a value that is not finite";
+    return out;
+  }
+  Mat3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = m->depth_to_color_rotation[3 * r + c];
+  if ((R * R.transpose() - Mat3::Identity()).norm() > 1e-6 || R.determinant() < 0.0) {
+    out.error = "rgbd_frame_t: depth_to_color_rotation is not a rotation";
+    return out;
+  }
+  RgbdFrame f;
+  f.camera = m->camera;
+  f.frame_number = m->frame_number;
+  f.t_exposure = m->t_exposure;
+  f.color_intrinsics = *kc;
+  f.color.width = kc->width;
+  f.color.height = kc->height;
+  f.color.bgr.assign(m->color.begin(), m->color.end());
+  f.depth_intrinsics = *kd;
+  f.depth.width = kd->width;
+  f.depth.height = kd->height;
+  f.depth.z.resize(depth_bytes / 2);
+  for (std::size_t i = 0; i < f.depth.z.size(); ++i)
+    f.depth.z[i] = static_cast<std::uint16_t>(m->depth[2 * i] | (m->depth[2 * i + 1] << 8));
+  f.depth_scale = m->depth_scale;
+  f.X_color_depth = Iso3::Identity();
+  f.X_color_depth.linear() = R;
+  f.X_color_depth.translation() = Vec3(m->depth_to_color_translation[0], m->depth_to_color_translation[1],
+                                       m->depth_to_color_translation[2]);
+  out.value = std::move(f);
   return out;
 }
 

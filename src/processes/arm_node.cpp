@@ -47,9 +47,7 @@ ArmStatus ArmNode::cycle(double t) {
     if (plan_ && plan_->target) target = plan_->target->paddle;
     status = controller_.cycle(target);
   }
-  const std::int64_t utime =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  const std::vector<std::uint8_t> bytes = msg::encodeArmStatus(status, t, utime);
+  const std::vector<std::uint8_t> bytes = msg::encodeArmStatus(status, t, msg::utimeNow());
   lcm_.publish(msg::kArmStatusChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
   return status;
 }

@@ -19,12 +19,6 @@ PlannerNode::PlannerNode(const Config& config, lcm::LCM& lcm, std::function<doub
 
 PlannerNode::~PlannerNode() = default;
 
-namespace {
-std::int64_t utimeNow() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-} // namespace
 
 void PlannerNode::onDetections(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<DetectionFrame> d = msg::decodeDetections(data, size);
@@ -33,13 +27,16 @@ void PlannerNode::onDetections(const void* data, std::size_t size, const std::st
     spdlog::warn("{}: message refused: {}", channel, d.error);
     return;
   }
-  const double now = clock_();
+  // Planned at the time the frame was published, on the sender's clock (the one its
+  // t_exposure is on): the decision is a function of the messages alone, so a log played
+  // back into the planner gives the same plans.
+  const double now = msg::secondsOfUtime(d.utime);
   if (detections_gone_) spdlog::info("{}: detections are back", channel);
   detections_gone_ = false;
-  last_detections_ = now;
+  last_detections_ = clock_();
   const Plan plan = planner_->update(*d.value, now);
   ++stats_.frames;
-  const std::int64_t utime = utimeNow();
+  const std::int64_t utime = msg::utimeNow();
   const std::vector<std::uint8_t> p = msg::encodePlan(plan, utime);
   lcm_.publish(msg::kPlanChannel, p.data(), static_cast<unsigned>(p.size()));
   ++stats_.plans;

@@ -145,3 +145,74 @@ TEST(Messages, MalformedIsRefused) {
 
 } // namespace
 } // namespace gk::msg
+
+namespace gk::msg {
+namespace {
+
+RgbdFrame sampleRgbd(int w, int h) {
+  RgbdFrame f;
+  f.camera = "front";
+  f.frame_number = 7;
+  f.t_exposure = 1.8e9 + 0.25;
+  f.color.resize(w, h);
+  f.depth.resize(w, h);
+  Rng rng(5);
+  for (std::uint8_t& b : f.color.bgr) b = static_cast<std::uint8_t>(rng.below(256));
+  for (std::uint16_t& z : f.depth.z) z = static_cast<std::uint16_t>(rng.below(65536));
+  f.color_intrinsics.width = f.depth_intrinsics.width = w;
+  f.color_intrinsics.height = f.depth_intrinsics.height = h;
+  f.depth_intrinsics.fx = 390.0;
+  f.X_color_depth.translation() = Vec3(0.015, 0.0, 0.0);
+  f.X_color_depth.linear() = Eigen::AngleAxisd(0.01, Vec3::UnitY()).toRotationMatrix();
+  return f;
+}
+
+// A whole D435 frame goes out and comes back pixel for pixel, with its timing, imagers and extrinsics.
+TEST(Messages, FrameRoundTrip) {
+  const RgbdFrame f = sampleRgbd(640, 480);
+  const std::vector<std::uint8_t> bytes = encodeFrame(f, 99);
+  EXPECT_GT(bytes.size(), 640u * 480u * 5u);
+  const Decoded<RgbdFrame> back = decodeFrame(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.value) << back.error;
+  EXPECT_EQ(back.utime, 99);
+  EXPECT_EQ(back.value->camera, "front");
+  EXPECT_EQ(back.value->frame_number, 7);
+  EXPECT_EQ(back.value->t_exposure, f.t_exposure);
+  EXPECT_EQ(back.value->color.bgr, f.color.bgr);
+  EXPECT_EQ(back.value->depth.z, f.depth.z);
+  EXPECT_EQ(back.value->depth_intrinsics.fx, 390.0);
+  EXPECT_EQ(back.value->color.width, 640);
+  EXPECT_TRUE(back.value->X_color_depth.isApprox(f.X_color_depth, 1e-15));
+}
+
+// A frame whose images disagree with their sizes, or that is cut short, is refused with the reason.
+TEST(Messages, MalformedFrameIsRefused) {
+  RgbdFrame f = sampleRgbd(64, 48);
+  f.color.bgr.resize(f.color.bgr.size() - 3);
+  std::vector<std::uint8_t> bytes = encodeFrame(f, 1);
+  Decoded<RgbdFrame> back = decodeFrame(bytes.data(), bytes.size());
+  EXPECT_FALSE(back.value);
+  EXPECT_NE(back.error.find("color has"), std::string::npos) << back.error;
+
+  f = sampleRgbd(64, 48);
+  bytes = encodeFrame(f, 1);
+  back = decodeFrame(bytes.data(), bytes.size() / 2);
+  EXPECT_FALSE(back.value);
+  EXPECT_NE(back.error.find("do not decode"), std::string::npos) << back.error;
+
+  f.depth_scale = std::numeric_limits<double>::quiet_NaN();
+  bytes = encodeFrame(f, 1);
+  back = decodeFrame(bytes.data(), bytes.size());
+  EXPECT_FALSE(back.value);
+  EXPECT_NE(back.error.find("depth_scale"), std::string::npos) << back.error;
+
+  // Detections are not a frame.
+  const std::vector<std::uint8_t> det = encodeDetections(DetectionFrame{}, 1);
+  EXPECT_FALSE(decodeFrame(det.data(), det.size()).value);
+  const std::vector<std::uint8_t> huge(kMaxFrameBytes + 1, 0);
+  back = decodeFrame(huge.data(), huge.size());
+  EXPECT_NE(back.error.find("more than"), std::string::npos) << back.error;
+}
+
+} // namespace
+} // namespace gk::msg

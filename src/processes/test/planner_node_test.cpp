@@ -56,7 +56,7 @@ TEST(PlannerNode, PlansOverLcm) {
     d.cov_W = Mat3::Identity() * 1e-6;
     f.balls.push_back(d);
     now = f.t_exposure + 0.04;
-    const std::vector<std::uint8_t> bytes = msg::encodeDetections(f, k);
+    const std::vector<std::uint8_t> bytes = msg::encodeDetections(f, std::llround(now * 1e6));
     peer.publish(msg::kDetectionsChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
     if (k == 10) {
       const char junk[] = "not a detections_t";
@@ -72,6 +72,50 @@ TEST(PlannerNode, PlansOverLcm) {
   EXPECT_EQ(heard.worlds.back().balls.size(), 1u);
   ASSERT_TRUE(heard.plans.back().target);
   EXPECT_NE(heard.plans.back().target->ball_id, 0) << "it goes for the ball";
+}
+
+/// The plans a node publishes for a fixed stream of detections, its own clock at `offset` seconds from the stream's.
+std::vector<Plan> plansFor(double offset) {
+  Config config;
+  lcm::LCM bus("memq://");
+  PlannerNode node(config, bus, [&] { return offset; });
+  Listener heard;
+  const LcmSubscription plans = subscribeLcm<Listener, &Listener::onPlan>(bus, msg::kPlanChannel, &heard);
+  const RollingBall ball{0.0, Vec2(2.0, -0.05), Vec2(-3.0, 0.2), 0.3};
+  for (int k = 0; k < 30; ++k) {
+    DetectionFrame f;
+    f.camera = "front";
+    f.frame_number = k;
+    f.t_exposure = 1000.0 + k / 60.0;
+    Detection d;
+    d.color = BallColor::Orange;
+    const Vec2 p = ball.position(k / 60.0);
+    d.p_W = Vec3(p.x(), p.y(), 0.021);
+    d.cov_W = Mat3::Identity() * 1e-6;
+    f.balls.push_back(d);
+    const std::vector<std::uint8_t> bytes = msg::encodeDetections(f, std::llround((f.t_exposure + 0.045) * 1e6));
+    bus.publish(msg::kDetectionsChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    node.spinOnce(0.0);
+  }
+  return heard.plans;
+}
+
+// A node plans on the messages' own times, not on when it happens to hear them: a log
+// played back hours later gives the same plans (what lcm-logplayer into the planner needs).
+TEST(PlannerNode, DecisionsDependOnlyOnTheMessages) {
+  const std::vector<Plan> live = plansFor(1000.5);
+  const std::vector<Plan> later = plansFor(1e9);
+  ASSERT_EQ(live.size(), later.size());
+  int targets = 0;
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    ASSERT_EQ(live[i].target.has_value(), later[i].target.has_value()) << "plan " << i;
+    if (!live[i].target) continue;
+    ++targets;
+    EXPECT_EQ(live[i].target->paddle.p, later[i].target->paddle.p) << "plan " << i;
+    EXPECT_EQ(live[i].target->paddle.theta, later[i].target->paddle.theta) << "plan " << i;
+    EXPECT_EQ(live[i].target->t_arrival, later[i].target->t_arrival) << "plan " << i;
+  }
+  EXPECT_GT(targets, 10) << "the ball threatens the goal, so most frames have a target";
 }
 
 } // namespace
