@@ -3,6 +3,12 @@
 #include <string>
 #include <vector>
 
+#include "gk/config/config.hpp"
+
+namespace gk {
+class Scoreboard;
+}
+
 namespace gk::app {
 
 /// Exit codes: 0 success, 1 runtime failure, 2 bad configuration or usage.
@@ -24,9 +30,18 @@ struct SimOptions {
   bool quiet = false;              ///< No per-shot lines.
   bool realtime = false;           ///< Pace to the wall clock, one capture thread per camera.
   std::string sensor;              ///< --sensor: detections or rgbd; empty for the configuration's sim.sensor.
+  bool lcm = false;                ///< --lcm: serve the world over LCM in real time to the processes.
+  std::string lcm_url;             ///< --lcm-url; empty for the configuration's lcm.url.
+  std::string servo_link;          ///< --servo-link: a symlink made to the emulated servos' pty.
+  double wait_arm = 0.0;           ///< --wait-arm: seconds to wait for the arm's status (0: no limit).
+  double lead = 1.0;               ///< --lead: seconds of empty pitch before each shot (the arm settles).
 };
 
 int runSim(const SimOptions& options);
+/// `goalkeeper sim --lcm`, with the configuration loaded.
+int runSimLcm(const SimOptions& options, const Config& config);
+/// The headline and speed-band table printed after a match.
+std::string matchSummary(const Scoreboard& board, const Config& config);
 
 struct BenchVisionOptions {
   ConfigOptions config;
@@ -68,5 +83,22 @@ struct ProcessOptions {
 
 /// `goalkeeper planner`: the central planner as an LCM process.
 int runPlannerProcess(const ProcessOptions& options);
+
+struct VisionOptions {
+  ProcessOptions process;
+  std::string bag;                 ///< --bag: frames from this recording instead of GK_FRAMES.
+};
+/// `goalkeeper vision`: frames in (GK_FRAMES or a recording), detections out.
+int runVisionProcess(const VisionOptions& options);
+
+struct ArmOptions {
+  ProcessOptions process;
+  std::string port;                ///< --port: the servos' serial port.
+  int baud = 1'000'000;            ///< --baud, bits/s.
+  int protocol = 1;                ///< --protocol: the MX-28s' firmware, 1 or 2.
+  int timeout_ms = 5;              ///< --timeout-ms: added to every reply timeout beyond the byte times, ms.
+};
+/// `goalkeeper arm`: plans in, the servos driven, arm status out.
+int runArmProcess(const ArmOptions& options);
 
 } // namespace gk::app

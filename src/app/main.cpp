@@ -56,6 +56,14 @@ int main(int argc, char** argv) {
                     "not deterministic)");
   sim_cmd->add_option("--sensor", sim.sensor, "detections (camera model, fast) or rgbd (rendered D435 frames through the detector)")
       ->check(CLI::IsMember({"detections", "rgbd"}));
+  sim_cmd->add_flag("--lcm", sim.lcm,
+                    "serve the world over LCM in real time to `goalkeeper vision`, `planner` and `arm`: frames "
+                    "(rgbd) or detections out, the servos emulated on a pty (its path is the first line printed)");
+  sim_cmd->add_option("--lcm-url", sim.lcm_url, "with --lcm: LCM provider URL (default: lcm.url, multicast TTL 0)");
+  sim_cmd->add_option("--servo-link", sim.servo_link, "with --lcm: also make this symlink to the servos' pty");
+  sim_cmd->add_option("--wait-arm", sim.wait_arm, "with --lcm: give up after this many seconds without arm status (0: wait)")
+      ->capture_default_str();
+  sim_cmd->add_option("--lead", sim.lead, "with --lcm: seconds of empty pitch before each shot")->capture_default_str();
 
   gk::app::ConfigOptions cfg;
   CLI::App* config_cmd = app.add_subcommand("config", "inspect configuration");
@@ -128,6 +136,27 @@ int main(int argc, char** argv) {
   planner_cmd->add_option("--lcm-url", planner_proc.lcm_url, "LCM provider URL (default: lcm.url, multicast TTL 0)");
   planner_cmd->add_option("--seconds", planner_proc.seconds, "stop after this long (default: until Ctrl-C)");
 
+  const auto addProcessOptions = [](CLI::App* cmd, gk::app::ProcessOptions& o) {
+    addConfigOptions(cmd, o.config);
+    cmd->add_option("--lcm-url", o.lcm_url, "LCM provider URL (default: lcm.url, multicast TTL 0)");
+    cmd->add_option("--seconds", o.seconds, "stop after this long (default: until Ctrl-C)");
+  };
+  gk::app::VisionOptions vision_proc;
+  CLI::App* vision_cmd = app.add_subcommand(
+      "vision", "the ball detector as its own process: RGB-D frames in (GK_FRAMES or --bag), detections out");
+  addProcessOptions(vision_cmd, vision_proc.process);
+  vision_cmd->add_option("--bag", vision_proc.bag, "RealSense .bag recording to read frames from, at their pace");
+
+  gk::app::ArmOptions arm_proc;
+  CLI::App* arm_cmd = app.add_subcommand(
+      "arm", "the arm controller as its own process: plans in over LCM, the servos driven, arm status out");
+  addProcessOptions(arm_cmd, arm_proc.process);
+  arm_cmd->add_option("--port", arm_proc.port, "serial port of the servos, e.g. /dev/ttyUSB0")->required();
+  arm_cmd->add_option("--baud", arm_proc.baud, "bits/s")->capture_default_str();
+  arm_cmd->add_option("--protocol", arm_proc.protocol, "the MX-28s' firmware protocol, 1 or 2")->capture_default_str();
+  arm_cmd->add_option("--timeout-ms", arm_proc.timeout_ms, "ms added to every reply timeout beyond the byte times")
+      ->capture_default_str();
+
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
@@ -145,6 +174,8 @@ int main(int argc, char** argv) {
   if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
   if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
   if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
+  if (vision_cmd->parsed()) return gk::app::runVisionProcess(vision_proc);
+  if (arm_cmd->parsed()) return gk::app::runArmProcess(arm_proc);
   if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
   if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
   if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);

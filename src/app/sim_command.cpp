@@ -19,12 +19,20 @@
 
 namespace gk::app {
 
+std::string matchSummary(const Scoreboard& board, const Config& config) {
+  return fmt::format("\n{} shots, {} balls, seed {}, planner {}: {} of {} on target saved ({:.1f} %), {} goals\n",
+                     board.shots(), board.balls(), config.sim.seed, choiceName(kPlannerKindChoices, config.planner.kind),
+                     board.saves(), board.onTarget(), 100.0 * board.saveRate(), board.goals()) +
+         board.table();
+}
+
 int runSim(const SimOptions& options) {
   std::vector<std::string> extra = seedOverride(options.seed);
   if (!options.sensor.empty()) extra.push_back("sim.sensor=" + options.sensor);
   const std::optional<Config> loaded = loadCommandConfig(options.config, extra);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
+  if (options.lcm) return runSimLcm(options, config);
   if (options.shots < 1) {
     spdlog::error("--shots: {} is not a positive number of shots", options.shots);
     return kExitUsage;
@@ -107,13 +115,7 @@ int runSim(const SimOptions& options) {
     return kExitFailure;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::fputs(fmt::format("\n{} shots, {} balls, seed {}, planner {}: {} of {} on target saved ({:.1f} %), {} goals\n",
-                         board.shots(), board.balls(), config.sim.seed,
-                         choiceName(kPlannerKindChoices, config.planner.kind), board.saves(),
-                         board.onTarget(), 100.0 * board.saveRate(), board.goals())
-                 .c_str(),
-             stdout);
-  std::fputs(board.table().c_str(), stdout);
+  std::fputs(matchSummary(board, config).c_str(), stdout);
   if (options.realtime) {
     int dropped = 0;
     double slowest = 0.0;

@@ -32,24 +32,35 @@ bool ArmNode::spinOnce(double timeout) { return spinLcm(lcm_, timeout); }
 ArmStatus ArmNode::cycle(double t) {
   t_now_ = t;
   const bool stale = t_plan_received_ < 0.0 || t - t_plan_received_ > config_.lcm.plan_timeout;
-  ArmStatus status;
   if (stale) {
     if (!homing_ && t_plan_received_ >= 0.0)
       spdlog::warn("{}: no plan for {:.2f} s: the arm goes home until the planner is back", msg::kPlanChannel,
                    t - t_plan_received_);
     homing_ = true;
-    const HomePose& h = config_.arm.home;
-    status = controller_.moveJoints(JointAngles{degToRad(h.shoulder_deg), degToRad(h.elbow_deg), degToRad(h.wrist_deg)});
-  } else {
-    if (homing_) spdlog::info("{}: plans are back", msg::kPlanChannel);
-    homing_ = false;
-    std::optional<Pose2> target;
-    if (plan_ && plan_->target) target = plan_->target->paddle;
-    status = controller_.cycle(target);
+    return park(t);
   }
+  if (homing_) spdlog::info("{}: {}", msg::kPlanChannel, followed_ ? "plans are back" : "following the planner");
+  followed_ = true;
+  homing_ = false;
+  std::optional<Pose2> target;
+  if (plan_ && plan_->target) target = plan_->target->paddle;
+  const ArmStatus status = controller_.cycle(target);
+  publish(status, t);
+  return status;
+}
+
+ArmStatus ArmNode::park(double t) {
+  t_now_ = t;
+  const HomePose& h = config_.arm.home;
+  const ArmStatus status =
+      controller_.moveJoints(JointAngles{degToRad(h.shoulder_deg), degToRad(h.elbow_deg), degToRad(h.wrist_deg)});
+  publish(status, t);
+  return status;
+}
+
+void ArmNode::publish(const ArmStatus& status, double t) {
   const std::vector<std::uint8_t> bytes = msg::encodeArmStatus(status, t, msg::utimeNow());
   lcm_.publish(msg::kArmStatusChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
-  return status;
 }
 
 } // namespace gk

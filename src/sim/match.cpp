@@ -113,6 +113,30 @@ std::vector<BallFate> runUnguarded(const Config& config, const Shot& shot) {
   return fates;
 }
 
+std::vector<BallOutcome> scoreShot(const Config& c, const Shot& shot, const std::vector<BallFate>& unguarded,
+                                   const World& world) {
+  std::vector<BallOutcome> result;
+  for (std::size_t i = 0; i < shot.balls.size(); ++i) {
+    BallOutcome o;
+    o.release = shot.balls[i];
+    o.fate_unguarded = unguarded[i];
+    o.on_target = unguarded[i] == BallFate::Goal;
+    if (i < world.balls().size()) {
+      const BallState& b = world.balls()[i];
+      o.fate = b.fate;
+      o.arm_contacts = b.arm_contacts;
+      o.p_final = b.p;
+      if (b.v_rebound && b.p_rebound && b.v_rebound->norm() > 1e-6) {
+        o.rebound_heading = std::atan2(b.v_rebound->y(), b.v_rebound->x());
+        const Vec2 want = reboundDirection(c.planner.rebound, *b.p_rebound, shot.balls[i].p0);
+        if (want.norm() > 0.5) o.aim_error = wrapAngle(*o.rebound_heading - std::atan2(want.y(), want.x()));
+      }
+    }
+    result.push_back(o);
+  }
+  return result;
+}
+
 MatchRunner::MatchRunner(const Config& config) : config_(config) {
   validate(config_);
   // The loop takes at most one camera frame and one control cycle per physics step.
@@ -316,24 +340,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
     if (released == shot.balls.size() && world.allSettled()) break;
   }
   result.stats.duration = clock.now();
-  for (std::size_t i = 0; i < shot.balls.size(); ++i) {
-    BallOutcome o;
-    o.release = shot.balls[i];
-    o.fate_unguarded = unguarded[i];
-    o.on_target = unguarded[i] == BallFate::Goal;
-    if (i < world.balls().size()) {
-      const BallState& b = world.balls()[i];
-      o.fate = b.fate;
-      o.arm_contacts = b.arm_contacts;
-      o.p_final = b.p;
-      if (b.v_rebound && b.p_rebound && b.v_rebound->norm() > 1e-6) {
-        o.rebound_heading = std::atan2(b.v_rebound->y(), b.v_rebound->x());
-        const Vec2 want = reboundDirection(c.planner.rebound, *b.p_rebound, shot.balls[i].p0);
-        if (want.norm() > 0.5) o.aim_error = wrapAngle(*o.rebound_heading - std::atan2(want.y(), want.x()));
-      }
-    }
-    result.balls.push_back(o);
-  }
+  result.balls = scoreShot(c, shot, unguarded, world);
   return result;
 }
 

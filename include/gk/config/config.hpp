@@ -15,7 +15,9 @@ namespace gk {
 struct LcmConfig {
   /// LCM provider URL. Multicast with TTL 0 by default: nothing leaves this machine until
   /// the user raises the TTL (ttl=1 reaches the local network, e.g. a laptop and the robot).
-  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  /// A 4 MB receive buffer holds a few 1.5 MB RGB-D frames (GK_FRAMES); the kernel caps it
+  /// at net.core.rmem_max (208 KB on a stock Linux: raise it with sysctl, or frames drop).
+  std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   /// Seconds without a message from a peer after which a process says it has gone (and
   /// keeps running, waiting for it).
   double peer_timeout = 1.0;
@@ -25,7 +27,7 @@ struct LcmConfig {
 
   template <class V>
   void visit(V& v) {
-    v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)");
+    v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N&recv_buf_size=BYTES; ttl=0 keeps traffic on this machine)");
     v.value("peer_timeout", peer_timeout, Range{0.05, 60.0}, "s without a peer's message before it counts as gone");
     v.value("plan_timeout", plan_timeout, Range{0.01, 60.0}, "s without a plan before the arm goes home");
   }

@@ -24,6 +24,8 @@ public:
   /// One control cycle at time t (seconds, the planner's clock): the latest plan (or home
   /// if it is stale), goals written, status published. Never throws.
   ArmStatus cycle(double t);
+  /// Shutdown: one cycle towards arm.home whatever the plans say, status published. Never throws.
+  ArmStatus park(double t);
   /// Handles the LCM messages that have arrived, waiting at most `timeout` seconds.
   bool spinOnce(double timeout);
 
@@ -32,6 +34,7 @@ public:
   long plansReceived() const { return plans_; } ///< Plans taken.
 
 private:
+  void publish(const ArmStatus& status, double t);
   void onPlan(const void* data, std::size_t size, const std::string& channel);
 
   Config config_;
@@ -41,6 +44,7 @@ private:
   double t_plan_received_ = -1.0; ///< Seconds (cycle clock); negative before any plan.
   double t_now_ = 0.0;            ///< Seconds, the last cycle's time.
   bool homing_ = false;
+  bool followed_ = false;         ///< Some cycle has followed a plan.
   long rejected_ = 0;
   long plans_ = 0;
   LcmSubscription plan_sub_;

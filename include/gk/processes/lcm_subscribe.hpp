@@ -4,6 +4,7 @@
 /// template it casts back from void*, which UBSan's vptr check rejects; the C API with our
 /// own (non-polymorphic) object as user data has no such cast.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -50,11 +51,12 @@ LcmSubscription subscribeLcm(lcm::LCM& lcm, const char* channel, T* obj) {
 
 /// Waits up to `timeout` seconds for a message, then handles whatever else is queued (a
 /// udpm socket hears every channel of its group, own publications included, and each
-/// handle takes one message). False if LCM failed.
+/// handle takes one message). False if LCM failed; a signal ending the wait is not a failure.
 inline bool spinLcm(lcm::LCM& lcm, double timeout) {
+  errno = 0;
   int rc = lcm.handleTimeout(static_cast<int>(std::lround(std::max(0.0, timeout) * 1000.0)));
   for (int k = 0; rc > 0 && k < 10000; ++k) rc = lcm.handleTimeout(0);
-  return rc >= 0;
+  return rc >= 0 || errno == EINTR;
 }
 
 } // namespace gk

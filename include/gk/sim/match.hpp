@@ -97,4 +97,9 @@ private:
 /// released and has settled (stopped, crossed the goal line, or left), or at shots.max_duration.
 std::vector<BallFate> runUnguarded(const Config& config, const Shot& shot);
 
+/// The outcome of every ball of `shot` once the keeper's run in `world` has ended, given
+/// the fates of its run without the keeper (runUnguarded).
+std::vector<BallOutcome> scoreShot(const Config& config, const Shot& shot, const std::vector<BallFate>& unguarded,
+                                   const World& world);
+
 } // namespace gk

@@ -46,9 +46,7 @@ void PtyEmulator::stop() {
 }
 
 void PtyEmulator::run() {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = Clock::now();
-  const auto now = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const auto now = [this] { return this->now(); };
   std::deque<ReplyChunk> out;
   std::vector<std::uint8_t> buf(4096);
 

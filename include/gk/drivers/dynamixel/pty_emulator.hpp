@@ -6,6 +6,7 @@
 /// emulator gives them (return delay and byte times). The line speed is whatever the
 /// client sets on the pty, so servos at another baud do not hear it, as on a real bus.
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -26,6 +27,10 @@ public:
 
   /// The path to open, e.g. /dev/pts/3.
   const std::string& path() const { return path_; }
+  /// Seconds since the emulator started: the clock its servos move on (withBus to step them to it).
+  double now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   /// Stops the thread; the pty closes with the object.
   void stop();
   /// Runs f(bus) with the thread held off, e.g. to inject a fault.
@@ -42,6 +47,7 @@ private:
   int master_ = -1;
   int slave_ = -1;  ///< Held open so that the master never sees a hang-up between clients.
   std::string path_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::mutex mutex_;
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -1,0 +1,48 @@
+#pragma once
+/// The vision process's shell (report Fig. 3): RGB-D frames in (over LCM from `sim --lcm`,
+/// or handed over by a local frame source), the ball detector of the frame's camera in
+/// between, the detections out on GK_DETECTIONS.
+#include <map>
+#include <set>
+#include <string>
+
+#include "gk/config/config.hpp"
+#include "gk/vision/detector.hpp"
+#include "gk/vision/rgbd.hpp"
+
+#include "gk/processes/lcm_subscribe.hpp"
+
+namespace gk {
+
+class VisionNode {
+public:
+  /// One detector per configured camera (camera and extra_cameras). With `listen`, frames
+  /// are taken from GK_FRAMES. Throws std::invalid_argument on detector settings it refuses.
+  VisionNode(const Config& config, lcm::LCM& lcm, bool listen);
+  VisionNode(const VisionNode&) = delete;
+  VisionNode& operator=(const VisionNode&) = delete;
+
+  /// Detects the balls of one frame and publishes them; false (logged, counted) for a frame
+  /// of an unknown camera or one its detector refuses. Never throws.
+  bool process(const RgbdFrame& frame);
+  /// Handles the frames that arrive within `timeout` seconds; false if LCM itself failed.
+  bool spinOnce(double timeout);
+
+  struct Stats {
+    long frames = 0;     ///< Frames detected and published.
+    long balls = 0;      ///< Ball detections published.
+    long rejected = 0;   ///< Frames refused: malformed, oversized, unknown camera, wrong size.
+  };
+  const Stats& stats() const { return stats_; }
+
+private:
+  void onFrame(const void* data, std::size_t size, const std::string& channel);
+
+  lcm::LCM& lcm_;
+  std::map<std::string, BallDetector> detectors_;  ///< By camera name.
+  std::set<std::string> unknown_cameras_;          ///< Named once in the log each.
+  Stats stats_;
+  LcmSubscription frames_sub_;
+};
+
+} // namespace gk

@@ -1,0 +1,280 @@
+// `goalkeeper vision`, `goalkeeper arm` and `goalkeeper sim --lcm`: the report's Fig. 3
+// processes and the simulated world they run against, over LCM.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+#include <thread>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "command_io.hpp"
+#include "commands.hpp"
+#include "process_io.hpp"
+#include "gk/drivers/dynamixel/serial_port.hpp"
+#include "gk/drivers/dynamixel/servo_bus.hpp"
+#include "gk/messages/convert.hpp"
+#include "gk/processes/arm_node.hpp"
+#include "gk/processes/sim_server.hpp"
+#include "gk/processes/vision_node.hpp"
+#include "gk/sim/scoreboard.hpp"
+#include "gk/vision/rosbag_source.hpp"
+
+namespace gk::app {
+namespace {
+
+void sleepFor(double seconds) {
+  if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+/// Frames of a recording, paced as they were recorded and restamped onto the wall clock.
+int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node) {
+  std::optional<RosbagSource> source;
+  try {
+    source.emplace(o.bag, config.camera);
+  } catch (const std::exception& e) {
+    spdlog::error("--bag {}: {}", o.bag, e.what());
+    return kExitFailure;
+  }
+  const double start = epochSeconds();
+  std::optional<double> t_first;
+  RgbdFrame frame;
+  std::string message;
+  while (!stopRequested() && !timeUp(o.process, start)) {
+    const FrameStatus s = source->next(frame, message);
+    if (s == FrameStatus::EndOfStream) {
+      spdlog::info("--bag {}: end of the recording", o.bag);
+      break;
+    }
+    if (s != FrameStatus::Ok) {
+      spdlog::error("--bag {}: {}", o.bag, message);
+      return kExitFailure;
+    }
+    if (!t_first) t_first = frame.t_exposure;
+    const double t_wall = start + (frame.t_exposure - *t_first);
+    sleepFor(t_wall - epochSeconds());
+    frame.t_exposure = t_wall;
+    frame.camera = config.camera.name;
+    node.process(frame);
+  }
+  return kExitOk;
+}
+
+} // namespace
+
+int runVisionProcess(const VisionOptions& o) {
+  const std::optional<Config> config = loadProcessConfig(o.process);
+  if (!config) return kExitUsage;
+  const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
+  if (!bus) return kExitFailure;
+  std::optional<VisionNode> node;
+  try {
+    node.emplace(*config, *bus, o.bag.empty());
+  } catch (const std::exception& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  }
+  installStopSignals();
+  int rc = kExitOk;
+  if (!o.bag.empty()) {
+    spdlog::info("vision on {}: frames from {}", config->lcm.url, o.bag);
+    rc = visionFromBag(o, *config, *node);
+  } else {
+    spdlog::info("vision on {}: frames from {}", config->lcm.url, msg::kFramesChannel);
+    const double start = epochSeconds();
+    double last_frame = start;
+    long frames_seen = 0;
+    bool quiet_said = false;
+    while (!stopRequested() && !timeUp(o.process, start)) {
+      if (!node->spinOnce(0.1)) {
+        spdlog::error("lcm.url {}: the LCM provider failed", config->lcm.url);
+        return kExitFailure;
+      }
+      const long seen = node->stats().frames + node->stats().rejected;
+      if (seen != frames_seen) {
+        if (quiet_said) spdlog::info("{}: frames are back", msg::kFramesChannel);
+        frames_seen = seen;
+        last_frame = epochSeconds();
+        quiet_said = false;
+      } else if (!quiet_said && epochSeconds() - last_frame > config->lcm.peer_timeout && frames_seen > 0) {
+        spdlog::warn("{}: no frames for {:.1f} s: is the camera (or `sim --lcm`) running? Waiting.",
+                     msg::kFramesChannel, epochSeconds() - last_frame);
+        quiet_said = true;
+      }
+    }
+  }
+  const VisionNode::Stats& s = node->stats();
+  spdlog::info("vision: {} frames, {} balls detected, {} frames refused", s.frames, s.balls, s.rejected);
+  return rc;
+}
+
+int runArmProcess(const ArmOptions& o) {
+  const std::optional<Config> config = loadProcessConfig(o.process);
+  if (!config) return kExitUsage;
+  if (o.protocol != 1 && o.protocol != 2) {
+    spdlog::error("--protocol {}: the MX-28 firmware speaks 1 or 2", o.protocol);
+    return kExitUsage;
+  }
+  const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
+  if (!bus) return kExitFailure;
+  std::unique_ptr<dxl::SerialPort> port;
+  try {
+    port = std::make_unique<dxl::SerialPort>(o.port, o.baud);
+  } catch (const std::exception& e) {
+    spdlog::error("--port {}: {}", o.port, e.what());
+    return kExitFailure;
+  }
+  for (const std::string& w : port->warnings()) spdlog::warn("{}", w);
+  dxl::DynamixelBusOptions options;
+  options.mx28_protocol = o.protocol == 2 ? dxl::Protocol::V2 : dxl::Protocol::V1;
+  options.client.extra_timeout = o.timeout_ms * 1e-3;
+  std::unique_ptr<dxl::DynamixelServoBus> servos;
+  std::unique_ptr<ArmNode> node;
+  try {
+    servos = std::make_unique<dxl::DynamixelServoBus>(*port, config->arm, options);
+    node = std::make_unique<ArmNode>(*config, *bus, *servos);
+  } catch (const std::exception& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  }
+  installStopSignals();
+  const double start = epochSeconds();
+  // Bring-up until the servos answer: powering the arm after starting the process is fine.
+  for (int attempt = 0;; ++attempt) {
+    const BusResult up = servos->connect();
+    if (up.ok()) break;
+    if (attempt == 0) spdlog::error("bring-up on {}: {}; retrying every second", o.port, up.detail);
+    if (stopRequested() || timeUp(o.process, start)) return kExitFailure;
+    sleepFor(1.0);
+  }
+  spdlog::info("arm on {} at {} bps, {} Hz, plans from {} on {}", o.port, o.baud, config->arm.control_rate,
+               msg::kPlanChannel, config->lcm.url);
+  const double period = 1.0 / config->arm.control_rate;
+  double t_next = epochSeconds();
+  long cycles = 0;
+  long bus_errors = 0;
+  bool failing = false;
+  while (!stopRequested() && !timeUp(o.process, start)) {
+    if (!node->spinOnce(0.0)) {
+      spdlog::error("lcm.url {}: the LCM provider failed", config->lcm.url);
+      break;
+    }
+    const ArmStatus s = node->cycle(epochSeconds());
+    ++cycles;
+    if (s.code == ArmStatusCode::BusError) {
+      ++bus_errors;
+      if (!failing) spdlog::error("servo bus: {}; the arm keeps trying", s.bus.detail);
+      failing = true;
+    } else if (failing) {
+      spdlog::info("servo bus: answering again");
+      failing = false;
+    }
+    t_next += period;
+    const double now = epochSeconds();
+    if (t_next < now - period) t_next = now;  // late by more than a cycle: do not race to catch up
+    sleepFor(t_next - now);
+  }
+  // Shutdown: home, then limp, as `servo home` leaves it.
+  spdlog::info("arm: stopping; going home ({} cycles, {} plans, {} refused, {} bus errors)", cycles,
+               node->plansReceived(), node->rejected(), bus_errors);
+  const double t_park = epochSeconds();
+  while (epochSeconds() - t_park < 3.0) {
+    const ArmStatus s = node->park(epochSeconds());
+    if (s.code == ArmStatusCode::BusError) break;
+    bool there = true;
+    for (int i = 0; i < 3; ++i) there = there && std::abs(s.q_present[i] - s.q_goal[i]) < degToRad(2.0);
+    if (there) break;
+    sleepFor(period);
+  }
+  if (const BusResult r = servos->setTorque(false); !r.ok()) {
+    spdlog::error("switching torque off: {}; cut the servo power", r.detail);
+    return kExitFailure;
+  }
+  spdlog::info("torque off; stopped");
+  return kExitOk;
+}
+
+int runSimLcm(const SimOptions& options, const Config& c) {
+  Config config = c;
+  if (!options.lcm_url.empty()) config.lcm.url = options.lcm_url;
+  if (options.shots < 1 || options.lead < 0.0 || options.wait_arm < 0.0) {
+    spdlog::error("--shots must be positive, --lead and --wait-arm not negative");
+    return kExitUsage;
+  }
+  const std::unique_ptr<lcm::LCM> bus = openLcm(config);
+  if (!bus) return kExitFailure;
+  std::unique_ptr<SimServer> server;
+  try {
+    server = std::make_unique<SimServer>(config, *bus);
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  }
+  installStopSignals();
+  std::printf("%s\n", server->servoPort().c_str());
+  std::fflush(stdout);
+  std::filesystem::path link;
+  if (!options.servo_link.empty()) {
+    link = options.servo_link;
+    std::error_code ec;
+    if (std::filesystem::is_symlink(link, ec)) std::filesystem::remove(link, ec);
+    std::filesystem::create_symlink(server->servoPort(), link, ec);
+    if (ec) {
+      spdlog::error("--servo-link {}: {}", options.servo_link, ec.message());
+      return kExitFailure;
+    }
+  }
+  const bool frames = config.sim.sensor == SensorKind::Rgbd;
+  spdlog::info("sim on {}: {} out on {}, servos on {} at {} bps; waiting for the arm's status on {} "
+               "(goalkeeper arm --port {})",
+               config.lcm.url, frames ? "RGB-D frames" : "detections",
+               frames ? msg::kFramesChannel : msg::kDetectionsChannel, server->servoPort(), SimServer::kServoBaud,
+               msg::kArmStatusChannel, link.empty() ? server->servoPort() : link.string());
+  int rc = kExitOk;
+  Scoreboard board;
+  if (!server->waitForArm(options.wait_arm, stopRequested())) {
+    spdlog::error("no arm status on {}{}: nothing to play against", msg::kArmStatusChannel,
+                  stopRequested() ? "" : fmt::format(" within --wait-arm {} s", options.wait_arm));
+    rc = kExitFailure;
+  } else {
+    spdlog::info("the arm answers; {} shots", options.shots);
+    for (int i = 0; i < options.shots && !stopRequested(); ++i) {
+      const ShotResult r = server->runShot(i, options.lead, stopRequested());
+      if (stopRequested()) break;  // a shot cut short is not scored
+      board.add(r);
+      if (!options.quiet) {
+        std::fputs(Scoreboard::shotLine(r).c_str(), stdout);
+        std::fflush(stdout);
+      }
+    }
+    if (board.shots() < options.shots) {
+      spdlog::warn("stopped after {} of {} shots", board.shots(), options.shots);
+      rc = kExitFailure;
+    }
+    std::fputs(matchSummary(board, config).c_str(), stdout);
+    const SimServer::Stats& s = server->stats();
+    std::fputs(fmt::format("over LCM: {} {} published, {} arm status messages heard, {} refused\n", s.frames,
+                           frames ? "frames" : "detection messages", s.arm_status, s.rejected)
+                   .c_str(),
+               stdout);
+    if (!options.json_path.empty() && board.shots() > 0) {
+      if (const int w = writeTextFile(options.json_path, board.json(config)); w != kExitOk) rc = w;
+    }
+  }
+  if (!link.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(link, ec);
+  }
+  return rc;
+}
+
+} // namespace gk::app

@@ -1,0 +1,55 @@
+#include "process_io.hpp"
+
+#include <chrono>
+#include <csignal>
+
+#include <spdlog/spdlog.h>
+
+#include "command_io.hpp"
+
+namespace gk::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onProcessStopSignal(int /*sig*/) { g_stop = true; }
+
+} // namespace
+
+std::optional<Config> loadProcessConfig(const ProcessOptions& o) {
+  std::optional<Config> config = loadCommandConfig(o.config);
+  if (config && !o.lcm_url.empty()) config->lcm.url = o.lcm_url;
+  if (config && o.seconds < 0.0) {
+    spdlog::error("--seconds {} is negative", o.seconds);
+    return std::nullopt;
+  }
+  return config;
+}
+
+std::unique_ptr<lcm::LCM> openLcm(const Config& config) {
+  auto bus = std::make_unique<lcm::LCM>(config.lcm.url);
+  if (!bus->good()) {
+    spdlog::error("lcm.url {}: cannot open the LCM provider (for udpm, is multicast routed on this machine? "
+                  "`ip route add 224.0.0.0/4 dev lo` on a machine without a network)",
+                  config.lcm.url);
+    return nullptr;
+  }
+  return bus;
+}
+
+const std::atomic<bool>& stopRequested() { return g_stop; }
+
+void installStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = onProcessStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+double epochSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+bool timeUp(const ProcessOptions& o, double start) { return o.seconds > 0.0 && epochSeconds() - start >= o.seconds; }
+
+} // namespace gk::app

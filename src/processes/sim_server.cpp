@@ -1,0 +1,196 @@
+#include "gk/processes/sim_server.hpp"
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <thread>
+#include <tuple>
+#include <variant>
+
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include "gk/arm/controller.hpp"
+#include "gk/drivers/dynamixel/control_table.hpp"
+#include "gk/drivers/dynamixel/emulator.hpp"
+#include "gk/drivers/dynamixel/pty_emulator.hpp"
+#include "gk/messages/convert.hpp"
+#include "gk/sim/camera_model.hpp"
+#include "gk/sim/rgbd_camera.hpp"
+#include "gk/sim/shots.hpp"
+#include "gk/sim/sim_servo_bus.hpp"
+#include "gk/sim/world.hpp"
+
+namespace gk {
+namespace {
+
+double epochNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
+
+/// One camera for one shot: the rendered D435 (frames out) or the detection-level model.
+struct Camera {
+  const CameraConfig* config = nullptr;
+  double period = 0.0;       ///< Seconds between exposures.
+  double t_next = 0.0;       ///< Seconds (shot clock), next mid-exposure.
+  std::int64_t frame_number = 0;
+  Rng rng{0};
+  std::unique_ptr<D435Renderer> renderer;
+  std::unique_ptr<DetectionCamera> model;
+};
+
+} // namespace
+
+SimServer::SimServer(const Config& config, lcm::LCM& lcm) : config_(config), lcm_(lcm), runner_(config) {
+  SimServoBus ideal(config_.arm);
+  ArmController controller(config_.arm, ideal);
+  const JointAngles q_ready = *controller.readyAngles();  // MatchRunner checked it exists
+  bus_ = std::make_unique<dxl::EmulatedBus>(kServoBaud);
+  const JointConfig* joints[3] = {&config_.arm.shoulder, &config_.arm.elbow, &config_.arm.wrist};
+  for (int i = 0; i < 3; ++i) {
+    const JointConfig& j = *joints[i];
+    dxl::EmulatedServo& s =
+        bus_->add(dxl::modelKindFor(j.model, dxl::Protocol::V1), static_cast<std::uint8_t>(j.id), j);
+    // Set to the line's speed already, as a bench set-up with `servo set-baud` leaves them.
+    const std::optional<int> reg = dxl::baudRegisterFor(s.model(), kServoBaud);
+    if (!reg)
+      throw std::invalid_argument("sim --lcm: the " + std::string(s.model().name) + " cannot run at " +
+                                  std::to_string(kServoBaud) + " bps");
+    s.setValue("baud_rate", *reg);
+    s.reset(q_ready[i]);
+  }
+  pty_ = std::make_unique<dxl::PtyEmulator>(*bus_);
+  arm_sub_ = subscribeLcm<SimServer, &SimServer::onArmStatus>(lcm_, msg::kArmStatusChannel, this);
+}
+
+SimServer::~SimServer() {
+  if (pty_) pty_->stop();
+}
+
+const std::string& SimServer::servoPort() const { return pty_->path(); }
+
+void SimServer::onArmStatus(const void* data, std::size_t size, const std::string& channel) {
+  const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(data, size);
+  if (!s.value) {
+    ++stats_.rejected;
+    spdlog::warn("{}: message refused: {}", channel, s.error);
+    return;
+  }
+  ++stats_.arm_status;
+  if (arm_gone_) spdlog::info("{}: the arm is back", channel);
+  arm_gone_ = false;
+  last_status_wall_ = epochNow();
+}
+
+void SimServer::spin() {
+  if (!spinLcm(lcm_, 0.0)) spdlog::error("lcm: the provider failed; the world keeps running");
+  if (last_status_wall_ > 0.0 && !arm_gone_ && epochNow() - last_status_wall_ > config_.lcm.peer_timeout) {
+    arm_gone_ = true;
+    spdlog::warn("{}: no arm status for {:.1f} s: is `goalkeeper arm` still running? The world keeps running.",
+                 msg::kArmStatusChannel, epochNow() - last_status_wall_);
+  }
+}
+
+bool SimServer::waitForArm(double timeout, const std::atomic<bool>& stop) {
+  const double start = epochNow();
+  while (stats_.arm_status == 0) {
+    if (stop || (timeout > 0.0 && epochNow() - start > timeout)) return false;
+    spinLcm(lcm_, 0.05);
+  }
+  return true;
+}
+
+ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& stop) {
+  const Config& c = config_;
+  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index);
+  const std::vector<BallFate> unguarded = runUnguarded(c, shot);
+  ShotResult result;
+  result.index = index;
+
+  const auto servoAngles = [this] {
+    return pty_->withBus([this](dxl::EmulatedBus& b) {
+      b.advanceTo(pty_->now());
+      JointAngles q;
+      for (int i = 0; i < 3; ++i) q[i] = b.servos()[static_cast<std::size_t>(i)].motion().position();
+      return q;
+    });
+  };
+  World world(c.sim, c.arm, true);
+  world.placeArm(servoAngles());
+
+  std::vector<const CameraConfig*> configs{&c.camera};
+  for (const CameraConfig& extra : c.extra_cameras) configs.push_back(&extra);
+  std::vector<Camera> cameras;
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    Camera cam;
+    cam.config = configs[k];
+    cam.rng = shotRng(c.sim.seed, index, ShotStream::FirstCamera, k);
+    cam.period = 1.0 / cam.config->rate;
+    cam.t_next = -lead + cam.rng.uniform(0.0, cam.period);
+    if (c.sim.sensor == SensorKind::Rgbd) cam.renderer = std::make_unique<D435Renderer>(*cam.config, c.sim);
+    else cam.model = std::make_unique<DetectionCamera>(*cam.config, c.vision, c.sim.camera_model, cam.rng);
+    cameras.push_back(std::move(cam));
+  }
+  // What is on its way out, by delivery time (shot clock), camera and frame number.
+  using Payload = std::variant<RgbdFrame, DetectionFrame>;
+  std::map<std::tuple<double, std::size_t, std::int64_t>, Payload> in_flight;
+
+  const double dt = c.sim.physics_dt;
+  // The shot clock's zero on the wall clock (epoch seconds, what the messages carry) and
+  // on the steady clock (what the loop sleeps on).
+  const double t0_epoch = epochNow() + lead;
+  const auto t0_steady = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                              std::chrono::duration<double>(lead));
+  std::size_t released = 0;
+  long step = 0;
+  double t = -lead;
+  while (t < c.sim.shots.max_duration && !stop) {
+    ++step;
+    const double t_next = -lead + static_cast<double>(step) * dt;
+    std::this_thread::sleep_until(t0_steady + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>(t_next)));
+    // The servos have moved to where they are now; the world follows them over the step.
+    world.moveArm(servoAngles());
+    world.step(dt);
+    t = t_next;
+    spin();
+    while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
+      const BallRelease& b = shot.balls[released];
+      world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
+      ++released;
+    }
+    while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + 1e-9) {
+      const Payload& p = in_flight.begin()->second;
+      const std::vector<std::uint8_t> bytes = std::holds_alternative<RgbdFrame>(p)
+                                                  ? msg::encodeFrame(std::get<RgbdFrame>(p), msg::utimeNow())
+                                                  : msg::encodeDetections(std::get<DetectionFrame>(p), msg::utimeNow());
+      lcm_.publish(std::holds_alternative<RgbdFrame>(p) ? msg::kFramesChannel : msg::kDetectionsChannel, bytes.data(),
+                   static_cast<unsigned>(bytes.size()));
+      ++stats_.frames;
+      ++result.stats.frames;
+      in_flight.erase(in_flight.begin());
+    }
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      Camera& cam = cameras[k];
+      if (t + 1e-9 < cam.t_next) continue;
+      cam.t_next += cam.period;
+      const std::int64_t n = cam.frame_number++;
+      const Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
+      const auto key = std::tuple{t + cam.config->latency, k, n};
+      if (cam.renderer) {
+        RgbdFrame frame;
+        cam.renderer->render(scene, t0_epoch + t, n, cam.rng, frame);
+        frame.camera = cam.config->name;
+        in_flight.emplace(key, std::move(frame));
+      } else {
+        DetectionFrame frame = cam.model->capture(scene, t0_epoch + t, n);
+        result.stats.detections += static_cast<int>(frame.balls.size());
+        in_flight.emplace(key, std::move(frame));
+      }
+    }
+    if (t >= 0.0 && released == shot.balls.size() && world.allSettled()) break;
+  }
+  result.stats.duration = std::max(0.0, t);
+  result.balls = scoreShot(c, shot, unguarded, world);
+  return result;
+}
+
+} // namespace gk

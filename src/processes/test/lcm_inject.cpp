@@ -1,0 +1,44 @@
+// Test helper: publishes bad messages on every goalkeeper channel of an LCM URL, to check
+// that the processes refuse them with a log line and keep running.
+//   lcm_inject URL
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "gk/messages/convert.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: lcm_inject URL\n");
+    return 2;
+  }
+  lcm::LCM bus(argv[1]);
+  if (!bus.good()) {
+    std::fprintf(stderr, "lcm_inject: cannot open %s\n", argv[1]);
+    return 1;
+  }
+  const std::string junk = "not a goalkeeper message";
+  const std::vector<std::uint8_t> oversized(gk::msg::kMaxMessageBytes + 1000, 0x5a);
+  gk::DetectionFrame f;
+  f.camera = "front";
+  const std::vector<std::uint8_t> detections = gk::msg::encodeDetections(f, gk::msg::utimeNow());
+  for (const char* channel : {gk::msg::kDetectionsChannel, gk::msg::kPlanChannel, gk::msg::kArmStatusChannel}) {
+    bus.publish(channel, junk.data(), static_cast<unsigned>(junk.size()));
+    bus.publish(channel, oversized.data(), static_cast<unsigned>(oversized.size()));
+    // Another type's bytes, cut short: decodes as nothing.
+    bus.publish(channel, detections.data(), static_cast<unsigned>(detections.size() - 3));
+  }
+  // A frame whose colour image is shorter than its intrinsics say.
+  gk::RgbdFrame frame;
+  frame.camera = "front";
+  frame.color.resize(640, 480);
+  frame.depth.resize(640, 480);
+  frame.color.bgr.resize(100);
+  const std::vector<std::uint8_t> bad_frame = gk::msg::encodeFrame(frame, gk::msg::utimeNow());
+  bus.publish(gk::msg::kFramesChannel, bad_frame.data(), static_cast<unsigned>(bad_frame.size()));
+  bus.publish(gk::msg::kFramesChannel, junk.data(), static_cast<unsigned>(junk.size()));
+  std::printf("lcm_inject: bad messages published on %s\n", argv[1]);
+  return 0;
+}

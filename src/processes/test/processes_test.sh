@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# The report's Fig. 3 as separate processes on loopback multicast: `sim --lcm` (the world,
+# frames out, servos on a pty), `vision`, `planner` and `arm`, against the single-process
+# `goalkeeper sim` on the same shots. Then the planner is killed and restarted mid-run, and
+# bad messages are injected into every channel.
+#   processes_test.sh GOALKEEPER LCM_INJECT SHOTS SENSOR
+set -u
+gk=$1
+inject=$2
+shots=$3
+sensor=$4
+. "$(dirname "$0")/../../app/test/check.sh"
+pids=()
+cleanup_extra() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; }
+
+# A port of its own so that no other run on this machine hears us.
+port=$((20000 + $$ % 20000))
+url="udpm://239.255.76.67:$port?ttl=0&recv_buf_size=4194304"
+if ! "$gk" planner --lcm-url "$url" --seconds 0.1 2>"$tmp/probe.err"; then
+  if grep -q "cannot open the LCM provider" "$tmp/probe.err"; then
+    echo "SKIP: LCM multicast does not open on this machine:"; cat "$tmp/probe.err"; exit 77
+  fi
+fi
+rmem=$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)
+if [ "$sensor" = rgbd ] && [ "$rmem" -lt 4194304 ]; then
+  echo "NOTE: net.core.rmem_max is $rmem bytes, too small for 1.5 MB frames over udpm;"
+  echo "      running with detections instead of frames (sysctl -w net.core.rmem_max=4194304 to test vision)"
+  sensor=detections
+fi
+
+# wait_for FILE SECONDS: until FILE exists.
+wait_for() { for _ in $(seq $(( $2 * 10 ))); do [ -e "$1" ] && return 0; sleep 0.1; done; return 1; }
+json_int() { sed -n "s/^  \"$2\": \([0-9]*\),*$/\1/p" "$1" | head -1; }
+
+# --- 1. Single process, the reference.
+"$gk" sim --shots "$shots" --sensor "$sensor" --quiet --json "$tmp/single.json" >"$tmp/single.out" 2>&1
+check "single-process sim runs" test -s "$tmp/single.json"
+
+# --- 2. Four processes.
+"$gk" sim --lcm --lcm-url "$url" --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
+  --json "$tmp/multi.json" >"$tmp/sim.out" 2>"$tmp/sim.err" &
+sim=$!
+pids+=("$sim")
+wait_for "$tmp/servos" 20
+check "sim --lcm makes its servo link" test -L "$tmp/servos"
+"$gk" planner --lcm-url "$url" >"$tmp/planner.out" 2>"$tmp/planner.err" &
+pids+=($!)
+planner=$!
+if [ "$sensor" = rgbd ]; then
+  "$gk" vision --lcm-url "$url" >"$tmp/vision.out" 2>"$tmp/vision.err" &
+  vision=$!
+  pids+=("$vision")
+fi
+"$gk" arm --lcm-url "$url" --port "$tmp/servos" >"$tmp/arm.out" 2>"$tmp/arm.err" &
+arm=$!
+pids+=("$arm")
+wait "$sim"
+check "sim --lcm exits 0 after $shots shots" test $? -eq 0
+kill -INT "$planner" ${vision:+"$vision"} 2>/dev/null
+wait "$planner" ${vision:+"$vision"}
+kill "$arm" 2>/dev/null
+wait "$arm"
+cat "$tmp/sim.out"
+single_on=$(json_int "$tmp/single.json" on_target)
+single_saves=$(json_int "$tmp/single.json" saves)
+multi_on=$(json_int "$tmp/multi.json" on_target)
+multi_saves=$(json_int "$tmp/multi.json" saves)
+echo "single process: $single_saves of $single_on on target saved; four processes: $multi_saves of $multi_on"
+check "the same shots are on target" test "${single_on:-x}" = "${multi_on:-y}"
+# Within statistical noise: no more short than two binomial standard deviations of the
+# difference of two runs at the pooled save rate, plus one ball.
+allowed=$(awk -v a="${single_saves:-0}" -v b="${multi_saves:-0}" -v n="${single_on:-1}" \
+  'BEGIN { p = (a + b) / (2 * n); print int(2 * sqrt(2 * n * p * (1 - p)) + 1) }')
+echo "allowed shortfall: $allowed"
+check "four processes save as well as one (within noise)" test $(( ${single_saves:-0} - ${multi_saves:-0} )) -le "$allowed"
+check "the planner planned on every frame" grep -q "planner: [1-9][0-9]* frames, [1-9][0-9]* plans" "$tmp/planner.err"
+if [ -n "${vision:-}" ]; then
+  check "vision detected balls in frames" grep -q "vision: [1-9][0-9]* frames, [1-9][0-9]* balls" "$tmp/vision.err"
+  frames_out=$(sed -n 's/^over LCM: \([0-9]*\) frames published.*/\1/p' "$tmp/sim.out")
+  frames_in=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
+  echo "frames: $frames_out published, $frames_in detected"
+  check "vision took at least 95 % of the frames" test "$(( ${frames_in:-0} * 100 ))" -ge "$(( ${frames_out:-1} * 95 ))"
+fi
+check "the arm followed the planner" grep -q "following the planner" "$tmp/arm.err"
+check "the arm stopped cleanly" grep -q "arm: stopping" "$tmp/arm.err"
+for f in sim planner arm ${vision:+vision}; do
+  check "$f: no crash" bash -c "! grep -qiE 'sanitizer|segmentation|terminate called|abort' '$tmp/$f.err'"
+done
+
+# --- 3. The planner killed and restarted mid-run; bad messages on every channel.
+restart_shots=10
+"$gk" sim --lcm --lcm-url "$url" --shots "$restart_shots" --sensor detections --servo-link "$tmp/servos2" --wait-arm 60 \
+  --json "$tmp/restart.json" >"$tmp/sim2.out" 2>"$tmp/sim2.err" &
+sim=$!
+pids+=("$sim")
+wait_for "$tmp/servos2" 20
+"$gk" planner --lcm-url "$url" >"$tmp/planner2a.out" 2>"$tmp/planner2a.err" &
+planner=$!
+pids+=("$planner")
+"$gk" arm --lcm-url "$url" --port "$tmp/servos2" >"$tmp/arm2.out" 2>"$tmp/arm2.err" &
+arm=$!
+pids+=("$arm")
+# Idle (no frames in this run) but listening: it must refuse the bad frames.
+"$gk" vision --lcm-url "$url" >"$tmp/vision2.out" 2>"$tmp/vision2.err" &
+vision=$!
+pids+=("$vision")
+# Kill it hard once shot 3 is over, so that it dies between frames of shot 4.
+for _ in $(seq 600); do grep -q "^shot    3" "$tmp/sim2.out" && break; sleep 0.1; done
+kill -KILL "$planner"
+wait "$planner" 2>/dev/null
+sleep 1.5
+"$gk" planner --lcm-url "$url" >"$tmp/planner2b.out" 2>"$tmp/planner2b.err" &
+planner=$!
+pids+=("$planner")
+sleep 0.5
+"$inject" "$url"
+wait "$sim"
+check "sim --lcm runs through the planner's restart" test $? -eq 0
+kill -INT "$planner" "$vision"
+wait "$planner" "$vision"
+kill "$arm"
+wait "$arm"
+cat "$tmp/sim2.out"
+check "the arm went home without plans" grep -q "no plan for .* the arm goes home" "$tmp/arm2.err"
+check "the arm came back to the restarted planner" grep -q "plans are back" "$tmp/arm2.err"
+check "the arm refused the bad plans with a log line" grep -q "GK_PLAN: message refused" "$tmp/arm2.err"
+check "the sim refused the bad arm status with a log line" grep -q "GK_ARM_STATUS: message refused" "$tmp/sim2.err"
+check "the restarted planner planned" grep -q "planner: [1-9][0-9]* frames" "$tmp/planner2b.err"
+check "the planner refused the bad detections with a log line" grep -q "GK_DETECTIONS: message refused" "$tmp/planner2b.err"
+check "the planner refused the bad arm status with a log line" grep -q "GK_ARM_STATUS: message refused" "$tmp/planner2b.err"
+check "vision refused the bad frames with a log line" grep -q "GK_FRAMES: message refused" "$tmp/vision2.err"
+check "vision refused the short frame naming the image" grep -q "color has 100 bytes" "$tmp/vision2.err"
+# Shots 6 to 10 are well after the restart: saved as in an undisturbed run.
+late=$(awk '/^shot +([6-9]|10) / && /on target/ { on++ } /^shot +([6-9]|10) / && /SAVED/ { saved++ } END { printf "%d %d", saved, on }' "$tmp/sim2.out")
+echo "after the restart: saved, on target = $late"
+check "shots after the restart are saved" test "${late% *}" -ge $(( ${late#* } - 1 ))
+for f in sim2 arm2 planner2b vision2; do
+  check "$f: no crash" bash -c "! grep -qiE 'sanitizer|segmentation|terminate called|abort' '$tmp/$f.err'"
+done
+finish
