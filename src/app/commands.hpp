@@ -101,4 +101,14 @@ struct ArmOptions {
 /// `goalkeeper arm`: plans in, the servos driven, arm status out.
 int runArmProcess(const ArmOptions& options);
 
+struct ReplayOptions {
+  ConfigOptions config;
+  std::string log;                 ///< The lcm-logger file.
+  std::string arm = "log";         ///< --arm: the planner's arm state from the log or from the replayed controller (sim).
+  std::string json_path;
+  bool quiet = false;              ///< No line per target change.
+};
+/// `goalkeeper replay LOG`: a recorded session through planner and controller on a virtual clock.
+int runReplay(const ReplayOptions& options);
+
 } // namespace gk::app

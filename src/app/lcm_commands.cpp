@@ -18,6 +18,7 @@
 #include "gk/drivers/dynamixel/servo_bus.hpp"
 #include "gk/messages/convert.hpp"
 #include "gk/processes/arm_node.hpp"
+#include "gk/processes/replay.hpp"
 #include "gk/processes/sim_server.hpp"
 #include "gk/processes/vision_node.hpp"
 #include "gk/sim/scoreboard.hpp"
@@ -195,6 +196,80 @@ int runArmProcess(const ArmOptions& o) {
   }
   spdlog::info("torque off; stopped");
   return kExitOk;
+}
+
+int runReplay(const ReplayOptions& o) {
+  const std::optional<Config> config = loadCommandConfig(o.config);
+  if (!config) return kExitUsage;
+  std::optional<LcmLogReader> log;
+  try {
+    log.emplace(o.log);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  }
+  ReplayReport r;
+  try {
+    gk::ReplayOptions options;
+    options.arm_from_log = o.arm == "log";
+    r = replayLog(*config, *log, options);
+  } catch (const std::exception& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  }
+  if (!o.quiet) {
+    // A line whenever the planner changes its mind about which ball to meet.
+    std::optional<int> last;
+    for (const ReplayDecision& d : r.decisions) {
+      const int ball = d.has_target ? d.ball_id : -1;
+      if (last && *last == ball) continue;
+      last = ball;
+      const double t = d.t - r.t_first;
+      if (!d.has_target) std::fputs(fmt::format("{:9.3f} s  no target\n", t).c_str(), stdout);
+      else if (d.ball_id == 0) std::fputs(fmt::format("{:9.3f} s  ready pose\n", t).c_str(), stdout);
+      else
+        std::fputs(fmt::format("{:9.3f} s  ball {}: paddle to ({:+.3f}, {:+.3f}) m facing {:+.0f} deg, ball due in {:.0f} ms\n",
+                               t, d.ball_id, d.paddle.p.x(), d.paddle.p.y(), radToDeg(d.paddle.theta),
+                               1000.0 * (d.t_arrival - d.t))
+                       .c_str(),
+                   stdout);
+    }
+  }
+  std::fputs(fmt::format("{}: {} events over {:.1f} s: {} detection frames planned on, {} arm status, {} logged plans, "
+                         "{} other, {} refused\n",
+                         o.log, r.events, r.t_last - r.t_first, r.frames, r.arm_status, r.logged_plans, r.other,
+                         r.rejected)
+                 .c_str(),
+             stdout);
+  if (r.compared > 0) {
+    std::fputs(fmt::format("decisions against the logged plans: {} of {} the same ({:.1f} %)", r.agreeing, r.compared,
+                           100.0 * static_cast<double>(r.agreeing) / static_cast<double>(r.compared))
+                   .c_str(),
+               stdout);
+    if (r.first_disagreement) {
+      const ReplayDecision& d = r.decisions[static_cast<std::size_t>(*r.first_disagreement)];
+      std::fputs(fmt::format("; the first differs at {:.3f} s (camera {} frame {})", d.t - r.t_first, d.camera,
+                             d.frame_number)
+                     .c_str(),
+                 stdout);
+    }
+    std::fputs("\n", stdout);
+  } else {
+    std::fputs("no logged plans to compare with (record GK_PLAN too)\n", stdout);
+  }
+  std::fputs(fmt::format("controller ({} arm state): {} cycles, {} with the target out of reach, {} sent home\n",
+                         o.arm == "log" ? "planner given the logged" : "planner given the replayed", r.cycles,
+                         r.unreachable, r.home_cycles)
+                 .c_str(),
+             stdout);
+  int rc = kExitOk;
+  if (!r.error.empty()) {
+    spdlog::error("{}", r.error);
+    rc = kExitUsage;
+  }
+  if (!o.json_path.empty())
+    if (const int w = writeTextFile(o.json_path, replayJson(r)); w != kExitOk) rc = w;
+  return rc;
 }
 
 int runSimLcm(const SimOptions& options, const Config& c) {

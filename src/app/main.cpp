@@ -157,6 +157,18 @@ int main(int argc, char** argv) {
   arm_cmd->add_option("--timeout-ms", arm_proc.timeout_ms, "ms added to every reply timeout beyond the byte times")
       ->capture_default_str();
 
+  gk::app::ReplayOptions replay;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay", "a recorded session (lcm-logger file) through the planner and controller on a virtual clock: "
+                "fast, deterministic, compared with the plans it recorded");
+  addConfigOptions(replay_cmd, replay.config);
+  replay_cmd->add_option("log", replay.log, "the lcm-logger file")->required();
+  replay_cmd->add_option("--arm", replay.arm, "the planner's arm state: log (as recorded) or sim (the replayed controller)")
+      ->check(CLI::IsMember({"log", "sim"}))
+      ->capture_default_str();
+  replay_cmd->add_option("--json", replay.json_path, "also write the decisions as JSON to this file");
+  replay_cmd->add_flag("--quiet", replay.quiet, "no line per change of target");
+
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
@@ -176,6 +188,7 @@ int main(int argc, char** argv) {
   if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
   if (vision_cmd->parsed()) return gk::app::runVisionProcess(vision_proc);
   if (arm_cmd->parsed()) return gk::app::runArmProcess(arm_proc);
+  if (replay_cmd->parsed()) return gk::app::runReplay(replay);
   if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
   if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
   if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);

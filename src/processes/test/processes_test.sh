@@ -36,7 +36,16 @@ json_int() { sed -n "s/^  \"$2\": \([0-9]*\),*$/\1/p" "$1" | head -1; }
 "$gk" sim --shots "$shots" --sensor "$sensor" --quiet --json "$tmp/single.json" >"$tmp/single.out" 2>&1
 check "single-process sim runs" test -s "$tmp/single.json"
 
-# --- 2. Four processes.
+# --- 2. Four processes, recorded by lcm-logger (everything but the frames).
+have_lcm_tools=yes
+command -v lcm-logger >/dev/null && command -v lcm-logplayer >/dev/null || have_lcm_tools=
+if [ -n "$have_lcm_tools" ]; then
+  lcm-logger -q --lcm-url="$url" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN|WORLD)' -f "$tmp/session.log" &
+  logger=$!
+  pids+=("$logger")
+else
+  echo "NOTE: lcm-logger / lcm-logplayer not installed (Debian liblcm-bin): the recording checks are skipped"
+fi
 "$gk" sim --lcm --lcm-url "$url" --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
   --json "$tmp/multi.json" >"$tmp/sim.out" 2>"$tmp/sim.err" &
 sim=$!
@@ -60,6 +69,7 @@ kill -INT "$planner" ${vision:+"$vision"} 2>/dev/null
 wait "$planner" ${vision:+"$vision"}
 kill "$arm" 2>/dev/null
 wait "$arm"
+[ -n "$have_lcm_tools" ] && { sleep 0.3; kill -INT "$logger"; wait "$logger"; }
 cat "$tmp/sim.out"
 single_on=$(json_int "$tmp/single.json" on_target)
 single_saves=$(json_int "$tmp/single.json" saves)
@@ -86,6 +96,36 @@ check "the arm stopped cleanly" grep -q "arm: stopping" "$tmp/arm.err"
 for f in sim planner arm ${vision:+vision}; do
   check "$f: no crash" bash -c "! grep -qiE 'sanitizer|segmentation|terminate called|abort' '$tmp/$f.err'"
 done
+
+# --- 2b. The recording: `goalkeeper replay` reproduces the live planner's decisions, and
+# lcm-logplayer played into a fresh `goalkeeper planner` makes them again.
+if [ -n "$have_lcm_tools" ]; then
+  "$gk" replay "$tmp/session.log" --json "$tmp/replay1.json" >"$tmp/replay1.out" 2>&1
+  check "replay reads the session" test $? -eq 0
+  tail -3 "$tmp/replay1.out"
+  check "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
+  "$gk" replay "$tmp/session.log" --quiet --json "$tmp/replay2.json" >/dev/null 2>&1
+  check "replay is deterministic" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
+  url2="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
+  lcm-logger -q --lcm-url="$url2" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN)' -f "$tmp/played.log" &
+  logger=$!
+  pids+=("$logger")
+  "$gk" planner --lcm-url "$url2" >"$tmp/planner_played.out" 2>"$tmp/planner_played.err" &
+  planner=$!
+  pids+=("$planner")
+  sleep 0.5
+  lcm-logplayer --lcm-url="$url2" -e '^GK_(DETECTIONS|ARM_STATUS)$' -s 2 "$tmp/session.log" >/dev/null
+  sleep 0.5
+  kill -INT "$planner" "$logger"
+  wait "$planner" "$logger"
+  "$gk" replay "$tmp/played.log" --quiet --json "$tmp/replay3.json" >"$tmp/replay3.out" 2>&1
+  tail -3 "$tmp/replay3.out"
+  check "lcm-logplayer into the planner: the same decisions as live" \
+    cmp -s <(grep '"t":' "$tmp/replay1.json") <(grep '"t":' "$tmp/replay3.json")
+  check "lcm-logplayer into the planner: its plans are the replay's" \
+    grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay3.out"
+  check "a log that is not one is refused" bash -c "! '$gk' replay '$tmp/sim.out' >/dev/null 2>'$tmp/bad.err' && grep -q 'sync word' '$tmp/bad.err'"
+fi
 
 # --- 3. The planner killed and restarted mid-run; bad messages on every channel.
 restart_shots=10
