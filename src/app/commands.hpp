@@ -101,6 +101,15 @@ struct ArmOptions {
 /// `goalkeeper arm`: plans in, the servos driven, arm status out.
 int runArmProcess(const ArmOptions& options);
 
+struct RunOptions {
+  ProcessOptions process;          ///< --lcm-url is not used: everything stays in the process.
+  ArmOptions arm;                  ///< --port, --baud, --protocol, --timeout-ms.
+  std::string bag;                 ///< --bag: the camera's frames (no live RealSense source in Debian 12).
+  bool hold = false;               ///< --hold: keep the arm under control after the recording ends.
+};
+/// `goalkeeper run`: vision, planner and arm in one process (threads, in-process LCM).
+int runAll(const RunOptions& options);
+
 struct ReplayOptions {
   ConfigOptions config;
   std::string log;                 ///< The lcm-logger file.

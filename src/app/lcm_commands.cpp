@@ -2,7 +2,9 @@
 // processes and the simulated world they run against, over LCM.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -18,6 +20,7 @@
 #include "gk/drivers/dynamixel/servo_bus.hpp"
 #include "gk/messages/convert.hpp"
 #include "gk/processes/arm_node.hpp"
+#include "gk/processes/planner_node.hpp"
 #include "gk/processes/replay.hpp"
 #include "gk/processes/sim_server.hpp"
 #include "gk/processes/vision_node.hpp"
@@ -32,20 +35,13 @@ void sleepFor(double seconds) {
 }
 
 /// Frames of a recording, paced as they were recorded and restamped onto the wall clock.
-int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node) {
-  std::optional<RosbagSource> source;
-  try {
-    source.emplace(o.bag, config.camera);
-  } catch (const std::exception& e) {
-    spdlog::error("--bag {}: {}", o.bag, e.what());
-    return kExitFailure;
-  }
+int visionFromSource(const VisionOptions& o, const Config& config, VisionNode& node, FrameSource& source) {
   const double start = epochSeconds();
   std::optional<double> t_first;
   RgbdFrame frame;
   std::string message;
   while (!stopRequested() && !timeUp(o.process, start)) {
-    const FrameStatus s = source->next(frame, message);
+    const FrameStatus s = source.next(frame, message);
     if (s == FrameStatus::EndOfStream) {
       spdlog::info("--bag {}: end of the recording", o.bag);
       break;
@@ -62,6 +58,17 @@ int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node
     node.process(frame);
   }
   return kExitOk;
+}
+
+int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node) {
+  std::optional<RosbagSource> source;
+  try {
+    source.emplace(o.bag, config.camera);
+  } catch (const std::exception& e) {
+    spdlog::error("--bag {}: {}", o.bag, e.what());
+    return kExitFailure;
+  }
+  return visionFromSource(o, config, node, *source);
 }
 
 } // namespace
@@ -196,6 +203,101 @@ int runArmProcess(const ArmOptions& o) {
   }
   spdlog::info("torque off; stopped");
   return kExitOk;
+}
+
+int runAll(const RunOptions& o) {
+  std::optional<Config> config = loadProcessConfig(o.process);
+  if (!config) return kExitUsage;
+  if (o.arm.protocol != 1 && o.arm.protocol != 2) {
+    spdlog::error("--protocol {}: the MX-28 firmware speaks 1 or 2", o.arm.protocol);
+    return kExitUsage;
+  }
+  // One in-process LCM: the same nodes as the separate processes, no sockets.
+  config->lcm.url = "memq://";
+  const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
+  if (!bus) return kExitFailure;
+  std::unique_ptr<dxl::SerialPort> port;
+  try {
+    port = std::make_unique<dxl::SerialPort>(o.arm.port, o.arm.baud);
+  } catch (const std::exception& e) {
+    spdlog::error("--port {}: {}", o.arm.port, e.what());
+    return kExitFailure;
+  }
+  std::optional<RosbagSource> source;
+  try {
+    source.emplace(o.bag, config->camera);
+  } catch (const std::exception& e) {
+    spdlog::error("--bag {}: {}", o.bag, e.what());
+    return kExitFailure;
+  }
+  dxl::DynamixelBusOptions options;
+  options.mx28_protocol = o.arm.protocol == 2 ? dxl::Protocol::V2 : dxl::Protocol::V1;
+  options.client.extra_timeout = o.arm.timeout_ms * 1e-3;
+  std::unique_ptr<dxl::DynamixelServoBus> servos;
+  std::unique_ptr<VisionNode> vision;
+  std::unique_ptr<PlannerNode> planner;
+  std::unique_ptr<ArmNode> arm;
+  try {
+    servos = std::make_unique<dxl::DynamixelServoBus>(*port, config->arm, options);
+    vision = std::make_unique<VisionNode>(*config, *bus, false);
+    planner = std::make_unique<PlannerNode>(*config, *bus, epochSeconds);
+    arm = std::make_unique<ArmNode>(*config, *bus, *servos);
+  } catch (const std::exception& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  }
+  installStopSignals();
+  const double start = epochSeconds();
+  if (const BusResult up = servos->connect(); !up.ok()) {
+    spdlog::error("bring-up on {}: {}", o.arm.port, up.detail);
+    return kExitFailure;
+  }
+  spdlog::info("run: frames from {}, servos on {}; vision, planner and arm in one process", o.bag, o.arm.port);
+  // The camera's thread: frames at their recorded pace through the detector; detections
+  // are published into the in-process LCM (lcm_publish is thread-safe).
+  std::atomic<bool> camera_done{false};
+  std::atomic<int> camera_rc{kExitOk};
+  std::thread camera([&] {
+    VisionOptions vo;
+    vo.process = o.process;
+    vo.bag = o.bag;
+    camera_rc = visionFromSource(vo, *config, *vision, *source);
+    camera_done = true;
+  });
+  // The control thread (this one): messages to the planner and the arm, then a control cycle.
+  const double period = 1.0 / config->arm.control_rate;
+  double t_next = epochSeconds();
+  long cycles = 0;
+  while (!stopRequested() && !timeUp(o.process, start) && !(camera_done && !o.hold)) {
+    spinLcm(*bus, 0.0);
+    const ArmStatus s = arm->cycle(epochSeconds());
+    ++cycles;
+    if (s.code == ArmStatusCode::BusError) spdlog::error("servo bus: {}", s.bus.detail);
+    t_next += period;
+    const double now = epochSeconds();
+    if (t_next < now - period) t_next = now;
+    sleepFor(t_next - now);
+  }
+  camera.join();
+  spinLcm(*bus, 0.0);
+  const VisionNode::Stats& v = vision->stats();
+  const PlannerNode::Stats& p = planner->stats();
+  spdlog::info("run: {} frames, {} balls detected; {} frames planned on; {} arm cycles, {} plans taken", v.frames,
+               v.balls, p.frames, cycles, arm->plansReceived());
+  const double t_park = epochSeconds();
+  while (epochSeconds() - t_park < 3.0) {
+    const ArmStatus s = arm->park(epochSeconds());
+    bool there = s.code != ArmStatusCode::BusError;
+    for (int i = 0; i < 3; ++i) there = there && std::abs(s.q_present[i] - s.q_goal[i]) < degToRad(2.0);
+    if (there || s.code == ArmStatusCode::BusError) break;
+    sleepFor(period);
+  }
+  if (const BusResult r = servos->setTorque(false); !r.ok()) {
+    spdlog::error("switching torque off: {}; cut the servo power", r.detail);
+    return kExitFailure;
+  }
+  spdlog::info("torque off; stopped");
+  return camera_rc;
 }
 
 int runReplay(const ReplayOptions& o) {

@@ -157,6 +157,19 @@ int main(int argc, char** argv) {
   arm_cmd->add_option("--timeout-ms", arm_proc.timeout_ms, "ms added to every reply timeout beyond the byte times")
       ->capture_default_str();
 
+  gk::app::RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "vision, planner and arm in one process for the robot: threads and an in-process LCM, no network");
+  addConfigOptions(run_cmd, run.process.config);
+  run_cmd->add_option("--seconds", run.process.seconds, "stop after this long (default: until Ctrl-C or the end of --bag)");
+  run_cmd->add_option("--bag", run.bag, "RealSense .bag recording the frames come from")->required();
+  run_cmd->add_flag("--hold", run.hold, "keep controlling the arm after the recording ends (until Ctrl-C)");
+  run_cmd->add_option("--port", run.arm.port, "serial port of the servos, e.g. /dev/ttyUSB0")->required();
+  run_cmd->add_option("--baud", run.arm.baud, "bits/s")->capture_default_str();
+  run_cmd->add_option("--protocol", run.arm.protocol, "the MX-28s' firmware protocol, 1 or 2")->capture_default_str();
+  run_cmd->add_option("--timeout-ms", run.arm.timeout_ms, "ms added to every reply timeout beyond the byte times")
+      ->capture_default_str();
+
   gk::app::ReplayOptions replay;
   CLI::App* replay_cmd = app.add_subcommand(
       "replay", "a recorded session (lcm-logger file) through the planner and controller on a virtual clock: "
@@ -189,6 +202,7 @@ int main(int argc, char** argv) {
   if (vision_cmd->parsed()) return gk::app::runVisionProcess(vision_proc);
   if (arm_cmd->parsed()) return gk::app::runArmProcess(arm_proc);
   if (replay_cmd->parsed()) return gk::app::runReplay(replay);
+  if (run_cmd->parsed()) return gk::app::runAll(run);
   if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
   if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
   if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);
