@@ -15,6 +15,11 @@ packages=(
   # (libclang_rt.fuzzer) Debian 12 ships in libclang-rt-14-dev, not in clang itself.
   clang libclang-rt-14-dev
 )
+# lcm-spy's Java classes for our message types are built when a JDK is installed; the JDK
+# itself is not pulled in (it is large), only LCM's jar next to it.
+if command -v javac >/dev/null 2>&1; then
+  packages+=(liblcm-java)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
