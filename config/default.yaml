@@ -313,6 +313,7 @@ sim:
 
 # transport between the vision, planner and arm processes
 lcm:
-  url: "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"  # LCM provider URL (udpm://group:port?ttl=N&recv_buf_size=BYTES; ttl=0 keeps traffic on this machine)
+  url: "udpm://239.255.76.67:7667?ttl=0"  # LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)
+  frames_url: "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304"  # LCM provider URL of the raw RGB-D frames (GK_FRAMES), apart from the rest; recv_buf_size in bytes
   peer_timeout: 1.0  # s without a peer's message before it counts as gone
   plan_timeout: 0.5  # s without a plan before the arm goes home

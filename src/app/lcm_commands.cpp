@@ -30,8 +30,13 @@
 namespace gk::app {
 namespace {
 
+/// Sleeps, in slices of at most 0.1 s so that a stop signal ends it.
 void sleepFor(double seconds) {
-  if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  while (seconds > 0.0 && !stopRequested()) {
+    const double slice = std::min(seconds, 0.1);
+    std::this_thread::sleep_for(std::chrono::duration<double>(slice));
+    seconds -= slice;
+  }
 }
 
 /// Frames of a recording, paced as they were recorded and restamped onto the wall clock.
@@ -78,9 +83,16 @@ int runVisionProcess(const VisionOptions& o) {
   if (!config) return kExitUsage;
   const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
   if (!bus) return kExitFailure;
+  std::unique_ptr<lcm::LCM> frames;
+  if (o.bag.empty()) {
+    Config f = *config;
+    f.lcm.url = config->lcm.frames_url;
+    frames = openLcm(f);
+    if (!frames) return kExitFailure;
+  }
   std::optional<VisionNode> node;
   try {
-    node.emplace(*config, *bus, o.bag.empty());
+    node.emplace(*config, *bus, frames.get());
   } catch (const std::exception& e) {
     spdlog::error("configuration: {}", e.what());
     return kExitUsage;
@@ -91,7 +103,7 @@ int runVisionProcess(const VisionOptions& o) {
     spdlog::info("vision on {}: frames from {}", config->lcm.url, o.bag);
     rc = visionFromBag(o, *config, *node);
   } else {
-    spdlog::info("vision on {}: frames from {}", config->lcm.url, msg::kFramesChannel);
+    spdlog::info("vision on {}: frames from {} on {}", config->lcm.url, msg::kFramesChannel, config->lcm.frames_url);
     const double start = epochSeconds();
     double last_frame = start;
     long frames_seen = 0;
@@ -239,7 +251,7 @@ int runAll(const RunOptions& o) {
   std::unique_ptr<ArmNode> arm;
   try {
     servos = std::make_unique<dxl::DynamixelServoBus>(*port, config->arm, options);
-    vision = std::make_unique<VisionNode>(*config, *bus, false);
+    vision = std::make_unique<VisionNode>(*config, *bus, nullptr);
     planner = std::make_unique<PlannerNode>(*config, *bus, epochSeconds);
     arm = std::make_unique<ArmNode>(*config, *bus, *servos);
   } catch (const std::exception& e) {
@@ -383,9 +395,17 @@ int runSimLcm(const SimOptions& options, const Config& c) {
   }
   const std::unique_ptr<lcm::LCM> bus = openLcm(config);
   if (!bus) return kExitFailure;
+  const bool frames = config.sim.sensor == SensorKind::Rgbd;
+  std::unique_ptr<lcm::LCM> frames_bus;
+  if (frames) {
+    Config f = config;
+    f.lcm.url = config.lcm.frames_url;
+    frames_bus = openLcm(f);
+    if (!frames_bus) return kExitFailure;
+  }
   std::unique_ptr<SimServer> server;
   try {
-    server = std::make_unique<SimServer>(config, *bus);
+    server = std::make_unique<SimServer>(config, *bus, frames_bus.get());
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     return kExitUsage;
@@ -410,11 +430,12 @@ int runSimLcm(const SimOptions& options, const Config& c) {
       return kExitFailure;
     }
   }
-  const bool frames = config.sim.sensor == SensorKind::Rgbd;
   spdlog::info("sim on {}: {} out on {}, servos on {} at {} bps; waiting for the arm's status on {} "
                "(goalkeeper arm --port {})",
                config.lcm.url, frames ? "RGB-D frames" : "detections",
-               frames ? msg::kFramesChannel : msg::kDetectionsChannel, server->servoPort(), SimServer::kServoBaud,
+               frames ? fmt::format("{} on {}", msg::kFramesChannel, config.lcm.frames_url)
+                      : std::string(msg::kDetectionsChannel),
+               server->servoPort(), SimServer::kServoBaud,
                msg::kArmStatusChannel, link.empty() ? server->servoPort() : link.string());
   int rc = kExitOk;
   Scoreboard board;
@@ -443,6 +464,18 @@ int runSimLcm(const SimOptions& options, const Config& c) {
                            frames ? "frames" : "detection messages", s.arm_status, s.rejected)
                    .c_str(),
                stdout);
+    const double late = s.steps > 0 ? 100.0 * static_cast<double>(s.late_steps) / static_cast<double>(s.steps) : 0.0;
+    std::fputs(fmt::format("real time: the world was at most {:.1f} ms behind the wall clock; {:.2f} % of steps began "
+                           "more than a step late\n",
+                           1000.0 * s.max_lag, late)
+                   .c_str(),
+               stdout);
+    // The servos move on the world's clock; what lags is the world's messages to the
+    // processes, so a lagging world hands the keeper its news late (saves pessimistic).
+    if (s.max_lag > 0.010)
+      spdlog::warn("the world fell up to {:.0f} ms behind real time (a busy machine?): the processes heard it that much "
+                   "late, so these saves may be pessimistic",
+                   1000.0 * s.max_lag);
     if (!options.json_path.empty() && board.shots() > 0) {
       if (const int w = writeTextFile(options.json_path, board.json(config)); w != kExitOk) rc = w;
     }

@@ -37,7 +37,14 @@ std::optional<M> decodeRaw(const void* data, std::size_t size, const char* type,
     return std::nullopt;
   }
   M m;
-  const int used = m.decode(data, 0, static_cast<int>(size));
+  int used = -1;
+  // lcm-gen's decoders size their strings and arrays from the counts in the bytes before
+  // checking them against the message: a negative count throws from inside them.
+  try {
+    used = m.decode(data, 0, static_cast<int>(size));
+  } catch (const std::exception&) {
+    used = -1;
+  }
   if (used < 0) {
     error = fmt::format("{}: {} bytes do not decode (wrong type, truncated or corrupt)", type, size);
     return std::nullopt;
@@ -46,6 +53,66 @@ std::optional<M> decodeRaw(const void* data, std::size_t size, const char* type,
 }
 
 bool finite(double x) { return std::isfinite(x); }
+
+/// Reads LCM's big-endian fields in place, for checking counts before lcm-gen's decoder
+/// allocates by them (it resizes first, then finds the bytes missing).
+class Peek {
+public:
+  Peek(const void* data, std::size_t size) : p_(static_cast<const std::uint8_t*>(data)), size_(size) {}
+  bool skip(std::size_t n) {
+    if (n > size_ - pos_) return false;
+    pos_ += n;
+    return true;
+  }
+  std::optional<std::int64_t> int64() {
+    if (8 > size_ - pos_) return std::nullopt;
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v = (v << 8) | p_[pos_++];
+    return static_cast<std::int64_t>(v);
+  }
+  std::optional<std::int32_t> int32() {
+    if (4 > size_ - pos_) return std::nullopt;
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v = (v << 8) | p_[pos_++];
+    return static_cast<std::int32_t>(v);
+  }
+  /// Skips an LCM string (int32 length including the NUL, then the bytes).
+  bool string() {
+    const std::optional<std::int32_t> n = int32();
+    return n && *n > 0 && skip(static_cast<std::size_t>(*n));
+  }
+  std::size_t left() const { return size_ - pos_; }
+
+private:
+  const std::uint8_t* p_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
+/// Why a detections_t's ball count cannot be right, or empty.
+std::string checkDetectionsCounts(const void* data, std::size_t size) {
+  Peek k(data, size);
+  std::optional<std::int32_t> n;
+  if (k.int64() != gklcm::detections_t::getHash()) return {};  // another type: the decoder says so
+  if (!k.skip(8) || !k.string() || !k.skip(8 + 8) || !(n = k.int32())) return {};  // the decoder says truncated
+  if (*n < 0 || *n > kMaxBalls) return fmt::format("detections_t: num_balls {} is outside 0..{}", *n, kMaxBalls);
+  return {};
+}
+
+/// Why an rgbd_frame_t's image sizes cannot be right, or empty.
+std::string checkFrameCounts(const void* data, std::size_t size) {
+  constexpr std::size_t kIntrinsics = 4 + 4 + 4 * 8;
+  Peek k(data, size);
+  std::optional<std::int32_t> color, depth;
+  if (k.int64() != gklcm::rgbd_frame_t::getHash()) return {};
+  if (!k.skip(8) || !k.string() || !k.skip(8 + 8 + kIntrinsics) || !(color = k.int32())) return {};
+  if (*color < 0 || static_cast<std::size_t>(*color) > k.left())
+    return fmt::format("rgbd_frame_t: color_size {} bytes is negative or beyond the message's {} bytes", *color, size);
+  if (!k.skip(static_cast<std::size_t>(*color)) || !k.skip(kIntrinsics + 8) || !(depth = k.int32())) return {};
+  if (*depth < 0 || static_cast<std::size_t>(*depth) > k.left())
+    return fmt::format("rgbd_frame_t: depth_size {} bytes is negative or beyond the message's {} bytes", *depth, size);
+  return {};
+}
 
 template <std::size_t N>
 bool allFinite(const double (&a)[N]) {
@@ -87,6 +154,10 @@ std::vector<std::uint8_t> encodeDetections(const DetectionFrame& frame, std::int
 
 Decoded<DetectionFrame> decodeDetections(const void* data, std::size_t size) {
   Decoded<DetectionFrame> out;
+  if (data && size >= 8 && size <= kMaxMessageBytes) {
+    out.error = checkDetectionsCounts(data, size);
+    if (!out.error.empty()) return out;
+  }
   const std::optional<gklcm::detections_t> m = decodeRaw<gklcm::detections_t>(data, size, "detections_t", out.error);
   if (m) out.utime = m->utime;
   if (!m) return out;
@@ -375,6 +446,10 @@ std::vector<std::uint8_t> encodeFrame(const RgbdFrame& frame, std::int64_t utime
 
 Decoded<RgbdFrame> decodeFrame(const void* data, std::size_t size) {
   Decoded<RgbdFrame> out;
+  if (data && size >= 8 && size <= kMaxFrameBytes) {
+    out.error = checkFrameCounts(data, size);
+    if (!out.error.empty()) return out;
+  }
   const std::optional<gklcm::rgbd_frame_t> m =
       decodeRaw<gklcm::rgbd_frame_t>(data, size, "rgbd_frame_t", out.error, kMaxFrameBytes);
   if (!m) return out;

@@ -52,10 +52,18 @@ void PlannerNode::onArmStatus(const void* data, std::size_t size, const std::str
     return;
   }
   ++stats_.arm_status;
+  if (arm_gone_) spdlog::info("{}: the arm is back", channel);
+  arm_gone_ = false;
+  last_arm_ = clock_();
   planner_->armState(s.value->status.q_present, s.value->t);
 }
 
 void PlannerNode::checkPeers() {
+  if (last_arm_ >= 0.0 && !arm_gone_ && clock_() - last_arm_ > config_.lcm.peer_timeout) {
+    arm_gone_ = true;
+    spdlog::warn("{}: no arm status for {:.1f} s: is `goalkeeper arm` running? Planning on with the arm's last state.",
+                 msg::kArmStatusChannel, clock_() - last_arm_);
+  }
   if (last_detections_ < 0.0 || detections_gone_) return;
   const double silent = clock_() - last_detections_;
   if (silent > config_.lcm.peer_timeout) {

@@ -21,6 +21,22 @@ bool samePlan(const ReplayDecision& d, const Plan& logged) {
          std::abs(t.paddle.theta - d.paddle.theta) < 1e-6;
 }
 
+/// A string as the inside of a JSON string literal.
+std::string jsonEscape(const std::string& in) {
+  std::string out;
+  for (const char c : in) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 } // namespace
 
 ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions options) {
@@ -36,7 +52,9 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
   std::optional<double> t_control;    // seconds (log clock), the next controller cycle
   std::optional<double> t_last_plan;  // seconds (log clock), the last decision
   std::optional<Pose2> target;
-  std::vector<Plan> logged;
+  // The last decision no logged plan has answered yet, -1 for none (a plain index: GCC 12
+  // misreads an optional here as maybe uninitialised).
+  long unanswered = -1;
   const auto refuse = [&](const LogEvent& e, const std::string& why) {
     ++report.rejected;
     if (report.rejected <= 10) spdlog::warn("log event {} ({}, byte {}): message refused: {}", e.eventnum, e.channel, e.offset, why);
@@ -88,6 +106,7 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
         target.reset();
       }
       t_last_plan = t;
+      unanswered = static_cast<long>(report.decisions.size());
       report.decisions.push_back(dec);
     } else if (e.channel == msg::kArmStatusChannel) {
       const msg::Decoded<msg::TimedArmStatus> a = msg::decodeArmStatus(e.data.data(), e.data.size());
@@ -104,17 +123,17 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
         continue;
       }
       ++report.logged_plans;
-      logged.push_back(*p.value);
+      // A plan answers the last detection frame before it in the log; a plan with none
+      // unanswered before it (its frame was not recorded) is not compared.
+      if (unanswered >= 0) {
+        ++report.compared;
+        if (samePlan(report.decisions[static_cast<std::size_t>(unanswered)], *p.value)) ++report.agreeing;
+        else if (!report.first_disagreement) report.first_disagreement = unanswered;
+        unanswered = -1;
+      }
     } else {
       ++report.other;
     }
-  }
-  // Each logged plan answered one detection frame, in order.
-  const std::size_t n = std::min(logged.size(), report.decisions.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    ++report.compared;
-    if (samePlan(report.decisions[i], logged[i])) ++report.agreeing;
-    else if (!report.first_disagreement) report.first_disagreement = static_cast<long>(i);
   }
   return report;
 }
@@ -133,7 +152,7 @@ std::string replayJson(const ReplayReport& r) {
   out += "  \"decisions\": [\n";
   for (std::size_t i = 0; i < r.decisions.size(); ++i) {
     const ReplayDecision& d = r.decisions[i];
-    out += fmt::format("    {{\"t\": {:.6f}, \"camera\": \"{}\", \"frame\": {}, \"target\": {}", d.t, d.camera,
+    out += fmt::format("    {{\"t\": {:.6f}, \"camera\": \"{}\", \"frame\": {}, \"target\": {}", d.t, jsonEscape(d.camera),
                        d.frame_number, d.has_target ? "true" : "false");
     if (d.has_target)
       out += fmt::format(", \"ball\": {}, \"x\": {:.9f}, \"y\": {:.9f}, \"theta\": {:.9f}, \"t_arrival\": {:.6f}", d.ball_id,

@@ -39,7 +39,10 @@ struct Camera {
 
 } // namespace
 
-SimServer::SimServer(const Config& config, lcm::LCM& lcm) : config_(config), lcm_(lcm), runner_(config) {
+SimServer::SimServer(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
+    : config_(config), lcm_(lcm), frames_(frames), runner_(config) {
+  if (config_.sim.sensor == SensorKind::Rgbd && !frames_)
+    throw std::invalid_argument("sim --lcm: rendered frames (sim.sensor rgbd) need an LCM for lcm.frames_url");
   SimServoBus ideal(config_.arm);
   ArmController controller(config_.arm, ideal);
   const JointAngles q_ready = *controller.readyAngles();  // MatchRunner checked it exists
@@ -57,7 +60,9 @@ SimServer::SimServer(const Config& config, lcm::LCM& lcm) : config_(config), lcm
     s.setValue("baud_rate", *reg);
     s.reset(q_ready[i]);
   }
-  pty_ = std::make_unique<dxl::PtyEmulator>(*bus_);
+  // The servos move on the world's clock, not the wall clock: a world that falls behind
+  // (a busy machine) must not give the arm extra time. The pty still times the packets.
+  pty_ = std::make_unique<dxl::PtyEmulator>(*bus_, true);
   arm_sub_ = subscribeLcm<SimServer, &SimServer::onArmStatus>(lcm_, msg::kArmStatusChannel, this);
 }
 
@@ -105,16 +110,17 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
   ShotResult result;
   result.index = index;
 
-  const auto servoAngles = [this] {
-    return pty_->withBus([this](dxl::EmulatedBus& b) {
-      b.advanceTo(pty_->now());
+  // The servos' clock at the shot clock's zero (set below, with the wall clock's).
+  double t0_servos = 0.0;
+  const auto servoAngles = [this, &t0_servos](double t) {
+    return pty_->withBus([&](dxl::EmulatedBus& b) {
+      b.advanceTo(t0_servos + t);
       JointAngles q;
       for (int i = 0; i < 3; ++i) q[i] = b.servos()[static_cast<std::size_t>(i)].motion().position();
       return q;
     });
   };
   World world(c.sim, c.arm, true);
-  world.placeArm(servoAngles());
 
   std::vector<const CameraConfig*> configs{&c.camera};
   for (const CameraConfig& extra : c.extra_cameras) configs.push_back(&extra);
@@ -139,16 +145,23 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
   const double t0_epoch = epochNow() + lead;
   const auto t0_steady = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                               std::chrono::duration<double>(lead));
+  t0_servos = pty_->now() + lead;
+  world.placeArm(servoAngles(-lead));
   std::size_t released = 0;
   long step = 0;
   double t = -lead;
   while (t < c.sim.shots.max_duration && !stop) {
     ++step;
     const double t_next = -lead + static_cast<double>(step) * dt;
-    std::this_thread::sleep_until(t0_steady + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                  std::chrono::duration<double>(t_next)));
-    // The servos have moved to where they are now; the world follows them over the step.
-    world.moveArm(servoAngles());
+    const auto deadline = t0_steady + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double>(t_next));
+    std::this_thread::sleep_until(deadline);
+    const double lag = std::chrono::duration<double>(std::chrono::steady_clock::now() - deadline).count();
+    ++stats_.steps;
+    if (lag > dt) ++stats_.late_steps;
+    stats_.max_lag = std::max(stats_.max_lag, lag);
+    // The servos move to where they are at the end of the step; the world follows them.
+    world.moveArm(servoAngles(t_next));
     world.step(dt);
     t = t_next;
     spin();
@@ -159,11 +172,13 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     }
     while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + 1e-9) {
       const Payload& p = in_flight.begin()->second;
-      const std::vector<std::uint8_t> bytes = std::holds_alternative<RgbdFrame>(p)
-                                                  ? msg::encodeFrame(std::get<RgbdFrame>(p), msg::utimeNow())
-                                                  : msg::encodeDetections(std::get<DetectionFrame>(p), msg::utimeNow());
-      lcm_.publish(std::holds_alternative<RgbdFrame>(p) ? msg::kFramesChannel : msg::kDetectionsChannel, bytes.data(),
-                   static_cast<unsigned>(bytes.size()));
+      if (std::holds_alternative<RgbdFrame>(p)) {
+        const std::vector<std::uint8_t> bytes = msg::encodeFrame(std::get<RgbdFrame>(p), msg::utimeNow());
+        frames_->publish(msg::kFramesChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+      } else {
+        const std::vector<std::uint8_t> bytes = msg::encodeDetections(std::get<DetectionFrame>(p), msg::utimeNow());
+        lcm_.publish(msg::kDetectionsChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+      }
       ++stats_.frames;
       ++result.stats.frames;
       in_flight.erase(in_flight.begin());

@@ -7,10 +7,10 @@
 
 namespace gk {
 
-VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, bool listen) : lcm_(lcm) {
+VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames) : lcm_(lcm), frames_(frames) {
   detectors_.emplace(config.camera.name, BallDetector(config.camera, config.vision));
   for (const CameraConfig& c : config.extra_cameras) detectors_.emplace(c.name, BallDetector(c, config.vision));
-  if (listen) frames_sub_ = subscribeLcm<VisionNode, &VisionNode::onFrame>(lcm_, msg::kFramesChannel, this);
+  if (frames_) frames_sub_ = subscribeLcm<VisionNode, &VisionNode::onFrame>(*frames_, msg::kFramesChannel, this);
 }
 
 bool VisionNode::process(const RgbdFrame& frame) {
@@ -45,6 +45,10 @@ void VisionNode::onFrame(const void* data, std::size_t size, const std::string& 
   process(*f.value);
 }
 
-bool VisionNode::spinOnce(double timeout) { return spinLcm(lcm_, timeout); }
+bool VisionNode::spinOnce(double timeout) {
+  // Nothing is subscribed on lcm_; draining it keeps its queue from holding what others publish.
+  const bool ok = spinLcm(lcm_, 0.0);
+  return (frames_ ? spinLcm(*frames_, timeout) : spinLcm(lcm_, timeout)) && ok;
+}
 
 } // namespace gk

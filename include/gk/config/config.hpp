@@ -15,9 +15,12 @@ namespace gk {
 struct LcmConfig {
   /// LCM provider URL. Multicast with TTL 0 by default: nothing leaves this machine until
   /// the user raises the TTL (ttl=1 reaches the local network, e.g. a laptop and the robot).
-  /// A 4 MB receive buffer holds a few 1.5 MB RGB-D frames (GK_FRAMES); the kernel caps it
-  /// at net.core.rmem_max (208 KB on a stock Linux: raise it with sysctl, or frames drop).
-  std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  /// LCM provider URL of the raw RGB-D frames (GK_FRAMES, ~1.5 MB each, from `sim --lcm` to
+  /// `goalkeeper vision`): a group of their own, so that the planner, the arm and a logger
+  /// never receive 45 MB/s they do not want. A 4 MB receive buffer holds a few frames; the
+  /// kernel caps it at net.core.rmem_max (208 KB on a stock Linux: raise it, or frames drop).
+  std::string frames_url = "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304";
   /// Seconds without a message from a peer after which a process says it has gone (and
   /// keeps running, waiting for it).
   double peer_timeout = 1.0;
@@ -27,7 +30,9 @@ struct LcmConfig {
 
   template <class V>
   void visit(V& v) {
-    v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N&recv_buf_size=BYTES; ttl=0 keeps traffic on this machine)");
+    v.value("url", url, "LCM provider URL (udpm://group:port?ttl=N; ttl=0 keeps traffic on this machine)");
+    v.value("frames_url", frames_url,
+            "LCM provider URL of the raw RGB-D frames (GK_FRAMES), apart from the rest; recv_buf_size in bytes");
     v.value("peer_timeout", peer_timeout, Range{0.05, 60.0}, "s without a peer's message before it counts as gone");
     v.value("plan_timeout", plan_timeout, Range{0.01, 60.0}, "s without a plan before the arm goes home");
   }

@@ -48,6 +48,8 @@ private:
   Stats stats_;
   double last_detections_ = -1.0; ///< Seconds, clock_; negative before any.
   bool detections_gone_ = false;
+  double last_arm_ = -1.0;        ///< Seconds, clock_; negative before any arm status.
+  bool arm_gone_ = false;
   LcmSubscription detections_sub_;
   LcmSubscription arm_sub_;
 };

@@ -39,7 +39,7 @@ struct ReplayReport {
   long other = 0;             ///< Events on other channels (frames, world state, calibration).
   long rejected = 0;          ///< Messages refused (malformed, bad values), each logged.
   std::vector<ReplayDecision> decisions;
-  long compared = 0;          ///< Decisions paired with a logged plan (in order).
+  long compared = 0;          ///< Decisions paired with the logged plan that followed them.
   long agreeing = 0;          ///< Of those, the same target (1 um, 1 urad) or both none.
   std::optional<long> first_disagreement; ///< Index into decisions.
   long cycles = 0;            ///< Controller cycles run.

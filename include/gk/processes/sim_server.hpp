@@ -23,10 +23,12 @@ class PtyEmulator;
 
 class SimServer {
 public:
-  /// Opens the servos' pseudo-terminal, the arm at rest in its ready pose. Throws
-  /// ConfigError / std::invalid_argument on settings no shot can run with, and
-  /// std::runtime_error if no pseudo-terminal can be opened.
-  SimServer(const Config& config, lcm::LCM& lcm);
+  /// Opens the servos' pseudo-terminal, the arm at rest in its ready pose. Frames go out on
+  /// `frames` (lcm.frames_url), everything else on `lcm`; `frames` may be null with the
+  /// detection-level camera. Throws ConfigError / std::invalid_argument on settings no shot
+  /// can run with (or rendered frames without `frames`), std::runtime_error if no
+  /// pseudo-terminal can be opened.
+  SimServer(const Config& config, lcm::LCM& lcm, lcm::LCM* frames);
   ~SimServer();
   SimServer(const SimServer&) = delete;
   SimServer& operator=(const SimServer&) = delete;
@@ -48,6 +50,11 @@ public:
     long frames = 0;        ///< Frames (or detection messages) published.
     long arm_status = 0;    ///< Arm status messages heard.
     long rejected = 0;      ///< Arm status messages refused.
+    long steps = 0;         ///< Physics steps run.
+    long late_steps = 0;    ///< Steps that began more than a physics step behind the wall clock.
+    /// Seconds: the most the world has been behind the wall clock. The emulated servos move
+    /// on the world's clock, so a lag delays what the processes hear, never helps the arm.
+    double max_lag = 0.0;
   };
   const Stats& stats() const { return stats_; }
 
@@ -57,6 +64,7 @@ private:
 
   Config config_;
   lcm::LCM& lcm_;
+  lcm::LCM* frames_;
   MatchRunner runner_;  ///< Validates the configuration, as `goalkeeper sim` does.
   std::unique_ptr<dxl::EmulatedBus> bus_;
   std::unique_ptr<dxl::PtyEmulator> pty_;

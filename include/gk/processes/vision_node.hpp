@@ -16,9 +16,10 @@ namespace gk {
 
 class VisionNode {
 public:
-  /// One detector per configured camera (camera and extra_cameras). With `listen`, frames
-  /// are taken from GK_FRAMES. Throws std::invalid_argument on detector settings it refuses.
-  VisionNode(const Config& config, lcm::LCM& lcm, bool listen);
+  /// One detector per configured camera (camera and extra_cameras); detections go out on
+  /// `lcm`. With `frames` (lcm.frames_url), frames are taken from its GK_FRAMES; without,
+  /// they are handed to process(). Throws std::invalid_argument on detector settings it refuses.
+  VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames);
   VisionNode(const VisionNode&) = delete;
   VisionNode& operator=(const VisionNode&) = delete;
 
@@ -39,6 +40,7 @@ private:
   void onFrame(const void* data, std::size_t size, const std::string& channel);
 
   lcm::LCM& lcm_;
+  lcm::LCM* frames_;
   std::map<std::string, BallDetector> detectors_;  ///< By camera name.
   std::set<std::string> unknown_cameras_;          ///< Named once in the log each.
   Stats stats_;

@@ -18,7 +18,7 @@
 
 namespace gk::dxl {
 
-PtyEmulator::PtyEmulator(EmulatedBus& bus) : bus_(bus) {
+PtyEmulator::PtyEmulator(EmulatedBus& bus, bool external_motion) : bus_(bus), external_motion_(external_motion) {
   char name[256] = {};
   if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0) {
     throw std::runtime_error(std::string("cannot open a pseudo-terminal: ") + std::strerror(errno));
@@ -59,7 +59,7 @@ void PtyEmulator::run() {
     const int r = ::poll(&p, 1, static_cast<int>(std::ceil(wait * 1e3)));
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = now();
-    bus_.advanceTo(t);
+    if (!external_motion_) bus_.advanceTo(t);
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = ::read(master_, buf.data(), buf.size());
       if (n > 0) {

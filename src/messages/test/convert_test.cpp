@@ -198,6 +198,9 @@ TEST(Messages, MalformedFrameIsRefused) {
   bytes = encodeFrame(f, 1);
   back = decodeFrame(bytes.data(), bytes.size() / 2);
   EXPECT_FALSE(back.value);
+  EXPECT_NE(back.error.find("beyond the message"), std::string::npos) << back.error;
+  back = decodeFrame(bytes.data(), 40);
+  EXPECT_FALSE(back.value);
   EXPECT_NE(back.error.find("do not decode"), std::string::npos) << back.error;
 
   f.depth_scale = std::numeric_limits<double>::quiet_NaN();
@@ -212,6 +215,71 @@ TEST(Messages, MalformedFrameIsRefused) {
   const std::vector<std::uint8_t> huge(kMaxFrameBytes + 1, 0);
   back = decodeFrame(huge.data(), huge.size());
   EXPECT_NE(back.error.find("more than"), std::string::npos) << back.error;
+}
+
+} // namespace
+} // namespace gk::msg
+
+namespace gk::msg {
+namespace {
+
+// Bytes with the right fingerprint and hostile counts (a negative ball count, a string
+// length of zero, an image size of 2 GB) are refused, not thrown from inside lcm-gen's
+// decoder or allocated.
+TEST(Messages, HostileCountsWithAValidFingerprintAreRefused) {
+  gklcm::detections_t m;
+  m.camera = "front";
+  m.num_balls = -1;  // lcm-gen encodes no ball for it
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  Decoded<DetectionFrame> d = decodeDetections(bytes.data(), bytes.size());
+  EXPECT_FALSE(d.value);
+  EXPECT_NE(d.error.find("num_balls -1"), std::string::npos) << d.error;
+
+  m.num_balls = 0;
+  bytes.resize(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bytes[8 + 8 + 3] = 0;  // the camera string's length (big-endian int32 after hash and utime): 0
+  d = decodeDetections(bytes.data(), bytes.size());
+  EXPECT_FALSE(d.value);
+  EXPECT_NE(d.error.find("do not decode"), std::string::npos) << d.error;
+
+  RgbdFrame f = sampleRgbd(16, 16);
+  bytes = encodeFrame(f, 1);
+  // color_size follows hash, utime, camera ("front": 4 + 6), frame number, exposure and 40 bytes of intrinsics.
+  const std::size_t at = 8 + 8 + 4 + 6 + 8 + 8 + 40;
+  bytes[at] = 0x7f;
+  Decoded<RgbdFrame> r = decodeFrame(bytes.data(), bytes.size());
+  EXPECT_FALSE(r.value);
+  EXPECT_NE(r.error.find("color_size"), std::string::npos) << r.error;
+  bytes[at] = 0xff;  // negative
+  r = decodeFrame(bytes.data(), bytes.size());
+  EXPECT_FALSE(r.value);
+  EXPECT_NE(r.error.find("color_size"), std::string::npos) << r.error;
+}
+
+// Every single-byte corruption of a valid message of each type is either decoded or refused
+// with a reason: never thrown, never a crash (the random-bytes test never gets past the
+// fingerprint; this one does).
+TEST(Messages, EveryByteCorruptedIsHandled) {
+  DetectionFrame f = sampleFrame();
+  const std::vector<std::vector<std::uint8_t>> messages = {
+      encodeDetections(f, 1), encodePlan(Plan{PlanTarget{Pose2{Vec2(0.2, 0.1), 0.3}, 2, 4.0}}, 2),
+      encodeArmStatus(ArmStatus{}, 1.0, 3), encodeFrame(sampleRgbd(16, 16), 4)};
+  for (const std::vector<std::uint8_t>& good : messages) {
+    for (std::size_t i = 8; i < std::min<std::size_t>(good.size(), 200); ++i) {
+      for (const std::uint8_t v : {std::uint8_t{0x00}, std::uint8_t{0x80}, std::uint8_t{0xff}}) {
+        std::vector<std::uint8_t> b = good;
+        b[i] = v;
+        const auto check = [&](const auto& d) { EXPECT_TRUE(d.value.has_value() || !d.error.empty()) << i; };
+        EXPECT_NO_THROW(check(decodeDetections(b.data(), b.size())));
+        EXPECT_NO_THROW(check(decodePlan(b.data(), b.size())));
+        EXPECT_NO_THROW(check(decodeArmStatus(b.data(), b.size())));
+        EXPECT_NO_THROW(check(decodeFrame(b.data(), b.size())));
+        EXPECT_NO_THROW(check(decodeWorld(b.data(), b.size())));
+      }
+    }
+  }
 }
 
 } // namespace

@@ -1,6 +1,6 @@
 // Test helper: publishes bad messages on every goalkeeper channel of an LCM URL, to check
 // that the processes refuse them with a log line and keep running.
-//   lcm_inject URL
+//   lcm_inject URL FRAMES_URL
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,15 +8,17 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "gk/messages/convert.hpp"
+#include "gklcm/detections_t.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: lcm_inject URL\n");
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: lcm_inject URL FRAMES_URL\n");
     return 2;
   }
   lcm::LCM bus(argv[1]);
-  if (!bus.good()) {
-    std::fprintf(stderr, "lcm_inject: cannot open %s\n", argv[1]);
+  lcm::LCM frames_bus(argv[2]);
+  if (!bus.good() || !frames_bus.good()) {
+    std::fprintf(stderr, "lcm_inject: cannot open %s or %s\n", argv[1], argv[2]);
     return 1;
   }
   const std::string junk = "not a goalkeeper message";
@@ -30,6 +32,13 @@ int main(int argc, char** argv) {
     // Another type's bytes, cut short: decodes as nothing.
     bus.publish(channel, detections.data(), static_cast<unsigned>(detections.size() - 3));
   }
+  // The right fingerprint with a hostile count: lcm-gen's decoder would size by it.
+  gklcm::detections_t hostile;
+  hostile.camera = "front";
+  hostile.num_balls = -1;
+  std::vector<std::uint8_t> h(static_cast<std::size_t>(hostile.getEncodedSize()));
+  hostile.encode(h.data(), 0, static_cast<int>(h.size()));
+  bus.publish(gk::msg::kDetectionsChannel, h.data(), static_cast<unsigned>(h.size()));
   // A frame whose colour image is shorter than its intrinsics say.
   gk::RgbdFrame frame;
   frame.camera = "front";
@@ -37,8 +46,8 @@ int main(int argc, char** argv) {
   frame.depth.resize(640, 480);
   frame.color.bgr.resize(100);
   const std::vector<std::uint8_t> bad_frame = gk::msg::encodeFrame(frame, gk::msg::utimeNow());
-  bus.publish(gk::msg::kFramesChannel, bad_frame.data(), static_cast<unsigned>(bad_frame.size()));
-  bus.publish(gk::msg::kFramesChannel, junk.data(), static_cast<unsigned>(junk.size()));
+  frames_bus.publish(gk::msg::kFramesChannel, bad_frame.data(), static_cast<unsigned>(bad_frame.size()));
+  frames_bus.publish(gk::msg::kFramesChannel, junk.data(), static_cast<unsigned>(junk.size()));
   std::printf("lcm_inject: bad messages published on %s\n", argv[1]);
   return 0;
 }

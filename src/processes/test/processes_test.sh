@@ -15,7 +15,8 @@ cleanup_extra() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>
 
 # A port of its own so that no other run on this machine hears us.
 port=$((20000 + $$ % 20000))
-url="udpm://239.255.76.67:$port?ttl=0&recv_buf_size=4194304"
+url="udpm://239.255.76.67:$port?ttl=0"
+frames_url="udpm://239.255.76.68:$((port + 2))?ttl=0&recv_buf_size=4194304"
 if ! "$gk" planner --lcm-url "$url" --seconds 0.1 2>"$tmp/probe.err"; then
   if grep -q "cannot open the LCM provider" "$tmp/probe.err"; then
     echo "SKIP: LCM multicast does not open on this machine:"; cat "$tmp/probe.err"; exit 77
@@ -23,13 +24,15 @@ if ! "$gk" planner --lcm-url "$url" --seconds 0.1 2>"$tmp/probe.err"; then
 fi
 rmem=$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)
 if [ "$sensor" = rgbd ] && [ "$rmem" -lt 4194304 ]; then
-  echo "NOTE: net.core.rmem_max is $rmem bytes, too small for 1.5 MB frames over udpm;"
+  echo "NOTE: net.core.rmem_max is $rmem bytes, too small for 1.5 MB frames over udpm (lcm.frames_url);"
   echo "      running with detections instead of frames (sysctl -w net.core.rmem_max=4194304 to test vision)"
   sensor=detections
 fi
 
 # wait_for FILE SECONDS: until FILE exists.
 wait_for() { for _ in $(seq $(( $2 * 10 ))); do [ -e "$1" ] && return 0; sleep 0.1; done; return 1; }
+# wait_for_line FILE PATTERN SECONDS: until a line of FILE matches.
+wait_for_line() { for _ in $(seq $(( $3 * 10 ))); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
 json_int() { sed -n "s/^  \"$2\": \([0-9]*\),*$/\1/p" "$1" | head -1; }
 
 # --- 1. Single process, the reference.
@@ -46,7 +49,7 @@ if [ -n "$have_lcm_tools" ]; then
 else
   echo "NOTE: lcm-logger / lcm-logplayer not installed (Debian liblcm-bin): the recording checks are skipped"
 fi
-"$gk" sim --lcm --lcm-url "$url" --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
+"$gk" sim --lcm --lcm-url "$url" --set "lcm.frames_url=$frames_url" --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
   --json "$tmp/multi.json" >"$tmp/sim.out" 2>"$tmp/sim.err" &
 sim=$!
 pids+=("$sim")
@@ -56,7 +59,7 @@ check "sim --lcm makes its servo link" test -L "$tmp/servos"
 pids+=($!)
 planner=$!
 if [ "$sensor" = rgbd ]; then
-  "$gk" vision --lcm-url "$url" >"$tmp/vision.out" 2>"$tmp/vision.err" &
+  "$gk" vision --lcm-url "$url" --set "lcm.frames_url=$frames_url" >"$tmp/vision.out" 2>"$tmp/vision.err" &
   vision=$!
   pids+=("$vision")
 fi
@@ -83,7 +86,14 @@ allowed=$(awk -v a="${single_saves:-0}" -v b="${multi_saves:-0}" -v n="${single_
   'BEGIN { p = (a + b) / (2 * n); print int(2 * sqrt(2 * n * p * (1 - p)) + 1) }')
 echo "allowed shortfall: $allowed"
 check "four processes save as well as one (within noise)" test $(( ${single_saves:-0} - ${multi_saves:-0} )) -le "$allowed"
-check "the planner planned on every frame" grep -q "planner: [1-9][0-9]* frames, [1-9][0-9]* plans" "$tmp/planner.err"
+planned=$(sed -n 's/.*planner: \([0-9]*\) frames.*/\1/p' "$tmp/planner.err")
+if [ -n "${vision:-}" ]; then sent=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
+else sent=$(sed -n 's/^over LCM: \([0-9]*\) detection messages published.*/\1/p' "$tmp/sim.out"); fi
+echo "detection frames: $sent sent, $planned planned on"
+check "the planner planned on every detection frame" test "${planned:-0}" -gt 0 -a "${planned:-0}" = "${sent:-x}"
+lag=$(sed -n 's/^real time: the world was at most \([0-9.]*\) ms behind.*/\1/p' "$tmp/sim.out")
+echo "worst lag of the world behind the wall clock: $lag ms"
+check "the sim reports how far it fell behind real time" test -n "$lag"
 if [ -n "${vision:-}" ]; then
   check "vision detected balls in frames" grep -q "vision: [1-9][0-9]* frames, [1-9][0-9]* balls" "$tmp/vision.err"
   frames_out=$(sed -n 's/^over LCM: \([0-9]*\) frames published.*/\1/p' "$tmp/sim.out")
@@ -105,7 +115,7 @@ if [ -n "$have_lcm_tools" ]; then
   tail -3 "$tmp/replay1.out"
   check "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
   "$gk" replay "$tmp/session.log" --quiet --json "$tmp/replay2.json" >/dev/null 2>&1
-  check "replay is deterministic" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
+  check "replay is deterministic (same bytes twice)" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
   url2="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
   lcm-logger -q --lcm-url="$url2" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN)' -f "$tmp/played.log" &
   logger=$!
@@ -113,15 +123,19 @@ if [ -n "$have_lcm_tools" ]; then
   "$gk" planner --lcm-url "$url2" >"$tmp/planner_played.out" 2>"$tmp/planner_played.err" &
   planner=$!
   pids+=("$planner")
-  sleep 0.5
+  wait_for_line "$tmp/planner_played.err" "listening" 30
+  sleep 0.2  # lcm-logger's subscription
   lcm-logplayer --lcm-url="$url2" -e '^GK_(DETECTIONS|ARM_STATUS)$' -s 2 "$tmp/session.log" >/dev/null
   sleep 0.5
   kill -INT "$planner" "$logger"
   wait "$planner" "$logger"
   "$gk" replay "$tmp/played.log" --quiet --json "$tmp/replay3.json" >"$tmp/replay3.out" 2>&1
   tail -3 "$tmp/replay3.out"
+  # The live plans equal replay1's decisions (checked above) and the played-back planner's
+  # plans equal replay3's (below); replay1 and replay3 deciding the same closes the chain.
   check "lcm-logplayer into the planner: the same decisions as live" \
     cmp -s <(grep '"t":' "$tmp/replay1.json") <(grep '"t":' "$tmp/replay3.json")
+  check "lcm-logplayer into the planner: a plan for every frame" grep -qE "([0-9]+) detection frames planned on, .* \1 logged plans" "$tmp/replay3.out"
   check "lcm-logplayer into the planner: its plans are the replay's" \
     grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay3.out"
   check "a log that is not one is refused" bash -c "! '$gk' replay '$tmp/sim.out' >/dev/null 2>'$tmp/bad.err' && grep -q 'sync word' '$tmp/bad.err'"
@@ -141,7 +155,7 @@ pids+=("$planner")
 arm=$!
 pids+=("$arm")
 # Idle (no frames in this run) but listening: it must refuse the bad frames.
-"$gk" vision --lcm-url "$url" >"$tmp/vision2.out" 2>"$tmp/vision2.err" &
+"$gk" vision --lcm-url "$url" --set "lcm.frames_url=$frames_url" >"$tmp/vision2.out" 2>"$tmp/vision2.err" &
 vision=$!
 pids+=("$vision")
 # Kill it hard once shot 3 is over, so that it dies between frames of shot 4.
@@ -152,8 +166,9 @@ sleep 1.5
 "$gk" planner --lcm-url "$url" >"$tmp/planner2b.out" 2>"$tmp/planner2b.err" &
 planner=$!
 pids+=("$planner")
-sleep 0.5
-"$inject" "$url"
+wait_for_line "$tmp/planner2b.err" "listening" 30
+sleep 0.2
+"$inject" "$url" "$frames_url"
 wait "$sim"
 check "sim --lcm runs through the planner's restart" test $? -eq 0
 kill -INT "$planner" "$vision"
@@ -167,13 +182,15 @@ check "the arm refused the bad plans with a log line" grep -q "GK_PLAN: message 
 check "the sim refused the bad arm status with a log line" grep -q "GK_ARM_STATUS: message refused" "$tmp/sim2.err"
 check "the restarted planner planned" grep -q "planner: [1-9][0-9]* frames" "$tmp/planner2b.err"
 check "the planner refused the bad detections with a log line" grep -q "GK_DETECTIONS: message refused" "$tmp/planner2b.err"
+check "the planner refused the hostile ball count" grep -q "num_balls -1 is outside" "$tmp/planner2b.err"
 check "the planner refused the bad arm status with a log line" grep -q "GK_ARM_STATUS: message refused" "$tmp/planner2b.err"
 check "vision refused the bad frames with a log line" grep -q "GK_FRAMES: message refused" "$tmp/vision2.err"
 check "vision refused the short frame naming the image" grep -q "color has 100 bytes" "$tmp/vision2.err"
 # Shots 6 to 10 are well after the restart: saved as in an undisturbed run.
 late=$(awk '/^shot +([6-9]|10) / && /on target/ { on++ } /^shot +([6-9]|10) / && /SAVED/ { saved++ } END { printf "%d %d", saved, on }' "$tmp/sim2.out")
 echo "after the restart: saved, on target = $late"
-check "shots after the restart are saved" test "${late% *}" -ge $(( ${late#* } - 1 ))
+check "shots after the restart: several on target" test "${late#* }" -ge 3
+check "shots after the restart: every one on target saved" test "${late% *}" = "${late#* }"
 for f in sim2 arm2 planner2b vision2; do
   check "$f: no crash" bash -c "! grep -qiE 'sanitizer|segmentation|terminate called|abort' '$tmp/$f.err'"
 done

@@ -115,12 +115,19 @@ TEST(LcmLogReader, CorruptLogsAreNamed) {
 struct Recorder {
   lcm_eventlog_t* log = nullptr;
   std::int64_t utime = 0;
-  void on(const void* data, std::size_t size, const std::string& channel) { writeEvent(log, utime, channel, data, size); }
+  int plans_to_drop = 0;  ///< The logger misses this many plans first.
+  void on(const void* data, std::size_t size, const std::string& channel) {
+    if (channel == msg::kPlanChannel && plans_to_drop > 0) {
+      --plans_to_drop;
+      return;
+    }
+    writeEvent(log, utime, channel, data, size);
+  }
 };
 
 /// A session as lcm-logger would record it: detections of a shot and arm status in, the
 /// planner node's plans out, all on one in-process LCM. Returns the log's path.
-std::string recordSession(const std::string& name) {
+std::string recordSession(const std::string& name, int plans_to_drop = 0) {
   const std::string path = tempPath(name);
   Config config;
   lcm::LCM bus("memq://");
@@ -128,6 +135,7 @@ std::string recordSession(const std::string& name) {
   PlannerNode node(config, bus, [&] { return now; });
   Recorder rec;
   rec.log = lcm_eventlog_create(path.c_str(), "w");
+  rec.plans_to_drop = plans_to_drop;
   std::vector<LcmSubscription> subs;
   for (const char* ch : {msg::kDetectionsChannel, msg::kArmStatusChannel, msg::kPlanChannel})
     subs.push_back(subscribeLcm<Recorder, &Recorder::on>(bus, ch, &rec));
@@ -185,6 +193,20 @@ TEST(Replay, ReproducesTheRecordedPlansDeterministically) {
   // otherwise, but still deterministically.
   LcmLogReader c(path), d(path);
   EXPECT_EQ(replayJson(replayLog(config, c, ReplayOptions{false})), replayJson(replayLog(config, d, ReplayOptions{false})));
+  std::filesystem::remove(path);
+}
+
+// A plan the logger missed leaves its frame unanswered; the frames after it are still
+// paired with their own plans (not shifted by one).
+TEST(Replay, AMissedPlanDoesNotShiftThePairing) {
+  const std::string path = recordSession("missed.log", 1);
+  Config config;
+  LcmLogReader log(path);
+  const ReplayReport r = replayLog(config, log);
+  EXPECT_EQ(r.frames, 54);
+  EXPECT_EQ(r.logged_plans, 53);
+  EXPECT_EQ(r.compared, 53);
+  EXPECT_EQ(r.agreeing, 53);
   std::filesystem::remove(path);
 }
 

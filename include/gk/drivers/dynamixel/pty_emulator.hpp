@@ -19,8 +19,10 @@ class PtyEmulator {
 public:
   /// Opens the pty and starts answering. The bus must outlive this object and is
   /// touched only from the thread while it runs; use withBus() to reach it. Throws
-  /// std::runtime_error if no pty can be opened.
-  explicit PtyEmulator(EmulatedBus& bus);
+  /// std::runtime_error if no pty can be opened. With `external_motion` the thread moves
+  /// no servo: whoever owns the clock (a simulator that may fall behind the wall clock)
+  /// steps them with withBus(advanceTo); packets are still timed on now().
+  explicit PtyEmulator(EmulatedBus& bus, bool external_motion = false);
   ~PtyEmulator();
   PtyEmulator(const PtyEmulator&) = delete;
   PtyEmulator& operator=(const PtyEmulator&) = delete;
@@ -49,6 +51,7 @@ private:
   std::string path_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::mutex mutex_;
+  bool external_motion_ = false;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
