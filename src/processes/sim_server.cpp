@@ -16,6 +16,7 @@
 #include "gk/drivers/dynamixel/pty_emulator.hpp"
 #include "gk/messages/convert.hpp"
 #include "gk/sim/camera_model.hpp"
+#include "gk/sim/capture_worker.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/sim/shots.hpp"
 #include "gk/sim/sim_servo_bus.hpp"
@@ -34,6 +35,8 @@ struct Camera {
   std::int64_t frame_number = 0;
   Rng rng{0};
   std::unique_ptr<D435Renderer> renderer;
+  /// Renders on a thread of its own, so that the world's 1 ms steps keep time.
+  std::unique_ptr<CaptureWorker<RgbdFrame>> worker;
   std::unique_ptr<DetectionCamera> model;
 };
 
@@ -147,6 +150,17 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
                                                               std::chrono::duration<double>(lead));
   t0_servos = pty_->now() + lead;
   world.placeArm(servoAngles(-lead));
+  for (Camera& cam : cameras) {
+    if (!cam.renderer) continue;
+    cam.worker = std::make_unique<CaptureWorker<RgbdFrame>>(
+        [&cam](const Scene& scene, double t, std::int64_t n) {
+          RgbdFrame frame;
+          cam.renderer->render(scene, t, n, cam.rng, frame);
+          frame.camera = cam.config->name;
+          return frame;
+        },
+        t0_steady);
+  }
   std::size_t released = 0;
   long step = 0;
   double t = -lead;
@@ -165,6 +179,15 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     world.step(dt);
     t = t_next;
     spin();
+    // Rendered frames leave at mid-exposure + latency, or when their thread is done with them.
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      if (!cameras[k].worker) continue;
+      for (CaptureWorker<RgbdFrame>::Done& d : cameras[k].worker->collect()) {
+        const double t_deliver = std::max(d.frame.t_exposure - t0_epoch + cameras[k].config->latency, d.t_done);
+        const std::int64_t n = d.frame.frame_number;
+        in_flight.emplace(std::tuple{t_deliver, k, n}, std::move(d.frame));
+      }
+    }
     while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
       const BallRelease& b = shot.balls[released];
       world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
@@ -188,14 +211,14 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
       if (t + 1e-9 < cam.t_next) continue;
       cam.t_next += cam.period;
       const std::int64_t n = cam.frame_number++;
+      if (cam.worker) {
+        if (!cam.worker->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t0_epoch + t, n))
+          ++stats_.frames_dropped;
+        continue;
+      }
       const Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
       const auto key = std::tuple{t + cam.config->latency, k, n};
-      if (cam.renderer) {
-        RgbdFrame frame;
-        cam.renderer->render(scene, t0_epoch + t, n, cam.rng, frame);
-        frame.camera = cam.config->name;
-        in_flight.emplace(key, std::move(frame));
-      } else {
+      {
         DetectionFrame frame = cam.model->capture(scene, t0_epoch + t, n);
         result.stats.detections += static_cast<int>(frame.balls.size());
         in_flight.emplace(key, std::move(frame));

@@ -10,7 +10,8 @@ namespace gk {
 VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames) : lcm_(lcm), frames_(frames) {
   detectors_.emplace(config.camera.name, BallDetector(config.camera, config.vision));
   for (const CameraConfig& c : config.extra_cameras) detectors_.emplace(c.name, BallDetector(c, config.vision));
-  if (frames_) frames_sub_ = subscribeLcm<VisionNode, &VisionNode::onFrame>(*frames_, msg::kFramesChannel, this);
+  // A few frames at most: when detection falls behind, the oldest frames are the ones to drop.
+  if (frames_) frames_sub_ = subscribeLcm<VisionNode, &VisionNode::onFrame>(*frames_, msg::kFramesChannel, this, 4);
 }
 
 bool VisionNode::process(const RgbdFrame& frame) {

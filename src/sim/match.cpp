@@ -18,6 +18,7 @@
 #include "gk/planner/seed_planner.hpp"
 #include "gk/planner/tracker.hpp"
 #include "gk/sim/camera_model.hpp"
+#include "gk/sim/capture_worker.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/drivers/dynamixel/emulated_arm_bus.hpp"
 #include "gk/sim/sim_servo_bus.hpp"
@@ -167,87 +168,6 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
   (void)makePlanner(config_.planner, config_.arm, reach_);
 }
 
-namespace {
-
-/// One camera's capture thread for real-time runs: takes one exposure at a time (a copy
-/// of the scene), captures it, and hands back the frame with the wall time it was done.
-class CameraWorker {
-public:
-  CameraWorker(SimCamera& camera, std::chrono::steady_clock::time_point start)
-      : camera_(camera), start_(start), thread_([this] { loop(); }) {}
-  ~CameraWorker() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  CameraWorker(const CameraWorker&) = delete;
-  CameraWorker& operator=(const CameraWorker&) = delete;
-
-  /// False (and the exposure is dropped) while the previous one is still being captured.
-  bool submit(std::vector<BallState> balls, std::vector<GroundBox> arm, double radius, double t, std::int64_t n) {
-    std::lock_guard lock(mutex_);
-    if (job_) return false;
-    job_ = Job{std::move(balls), std::move(arm), radius, t, n};
-    wake_.notify_all();
-    return true;
-  }
-
-  struct Done {
-    DetectionFrame frame;
-    double t_done = 0.0;      ///< Seconds since the shot started, wall clock.
-    double processing = 0.0;  ///< Seconds the capture took.
-  };
-  /// Finished frames, oldest first.
-  std::vector<Done> collect() {
-    std::lock_guard lock(mutex_);
-    std::vector<Done> out;
-    out.swap(done_);
-    return out;
-  }
-
-private:
-  struct Job {
-    std::vector<BallState> balls;
-    std::vector<GroundBox> arm;
-    double radius;
-    double t;
-    std::int64_t n;
-  };
-
-  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-
-  void loop() {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      wake_.wait(lock, [&] { return stop_ || job_.has_value(); });
-      if (stop_) return;
-      Job job = std::move(*job_);
-      lock.unlock();
-      const double t0 = elapsed();
-      Scene scene{&job.balls, std::move(job.arm), job.radius};
-      DetectionFrame frame = camera_.capture(scene, job.t, job.n);
-      const double t1 = elapsed();
-      lock.lock();
-      done_.push_back({std::move(frame), t1, t1 - t0});
-      job_.reset();
-    }
-  }
-
-  SimCamera& camera_;
-  std::chrono::steady_clock::time_point start_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::optional<Job> job_;
-  std::vector<Done> done_;
-  bool stop_ = false;
-  std::thread thread_;  // last: it starts running in the constructor
-};
-
-} // namespace
-
 ShotResult MatchRunner::runShot(int index) const { return run(index, false); }
 
 ShotResult MatchRunner::runShotRealTime(int index) const { return run(index, true); }
@@ -278,16 +198,18 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   std::size_t released = 0;
   constexpr double kEps = 1e-9;
   const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<std::unique_ptr<CameraWorker>> workers;
+  std::vector<std::unique_ptr<CaptureWorker<DetectionFrame>>> workers;
   if (real_time)
-    for (CameraSlot& cam : cameras) workers.push_back(std::make_unique<CameraWorker>(*cam.camera, wall_start));
+    for (CameraSlot& cam : cameras)
+      workers.push_back(std::make_unique<CaptureWorker<DetectionFrame>>(
+          [&cam](const Scene& scene, double t, std::int64_t n) { return cam.camera->capture(scene, t, n); }, wall_start));
   while (clock.now() < c.sim.shots.max_duration) {
     const double t = clock.now();
     if (real_time) {
       std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                      std::chrono::duration<double>(t)));
       for (std::size_t k = 0; k < workers.size(); ++k) {
-        for (CameraWorker::Done& d : workers[k]->collect()) {
+        for (CaptureWorker<DetectionFrame>::Done& d : workers[k]->collect()) {
           result.stats.max_processing = std::max(result.stats.max_processing, d.processing);
           const double t_deliver = std::max(d.frame.t_exposure + cameras[k].camera->config().latency, d.t_done);
           const std::int64_t n = d.frame.frame_number;

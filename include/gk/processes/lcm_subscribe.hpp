@@ -36,9 +36,15 @@ private:
   lcm_subscription_t* sub_ = nullptr;
 };
 
-/// Calls (obj->*Method)(data, size, channel) for every message on `channel`.
+/// Messages a subscription holds while its process is busy, beyond which LCM drops the
+/// oldest (its own default is 30: under load, or a sanitizer build, 200 Hz arm status
+/// overflows that and takes detections with it).
+inline constexpr int kLcmQueueMessages = 1000;
+
+/// Calls (obj->*Method)(data, size, channel) for every message on `channel`, holding up to
+/// `queue` of them while the process is busy.
 template <class T, void (T::*Method)(const void*, std::size_t, const std::string&)>
-LcmSubscription subscribeLcm(lcm::LCM& lcm, const char* channel, T* obj) {
+LcmSubscription subscribeLcm(lcm::LCM& lcm, const char* channel, T* obj, int queue = kLcmQueueMessages) {
   lcm_t* c = lcm.getUnderlyingLCM();
   lcm_subscription_t* sub = lcm_subscribe(
       c, channel,
@@ -46,6 +52,7 @@ LcmSubscription subscribeLcm(lcm::LCM& lcm, const char* channel, T* obj) {
         (static_cast<T*>(user)->*Method)(rb->data, static_cast<std::size_t>(rb->data_size), std::string(ch));
       },
       obj);
+  if (sub) lcm_subscription_set_queue_capacity(sub, queue);
   return {c, sub};
 }
 

@@ -97,6 +97,8 @@ check "the sim reports how far it fell behind real time" test -n "$lag"
 if [ -n "${vision:-}" ]; then
   check "vision detected balls in frames" grep -q "vision: [1-9][0-9]* frames, [1-9][0-9]* balls" "$tmp/vision.err"
   frames_out=$(sed -n 's/^over LCM: \([0-9]*\) frames published.*/\1/p' "$tmp/sim.out")
+  dropped=$(sed -n 's/^over LCM: .* (\([0-9]*\) exposures dropped.*/\1/p' "$tmp/sim.out")
+  echo "exposures dropped by the sim's render thread: $dropped"
   frames_in=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
   echo "frames: $frames_out published, $frames_in detected"
   check "vision took at least 95 % of the frames" test "$(( ${frames_in:-0} * 100 ))" -ge "$(( ${frames_out:-1} * 95 ))"
