@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds with warnings as errors, and runs every test:
 # the release build (preset "ci"), the AddressSanitizer/UBSan build (preset "debug"),
-# and ~30 s of coverage-guided fuzzing of the Dynamixel packet parser (preset "fuzz", clang).
+# and a short coverage-guided fuzzing run (preset "fuzz", clang): ~30 s of the Dynamixel packet parser, ~15 s of the LCM message decoders.
 # Usage: bash scripts/test.sh [--fast]   (--fast: release build only, no fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,7 +45,7 @@ for preset in "${presets[@]}"; do
 done
 
 if [[ "${1:-}" != "--fast" ]]; then
-  # Builds only the fuzz target; its smoke test stops at 300 000 runs or 30 s, whichever comes first.
+  # Builds only the fuzz targets; their smoke tests stop at 300 000 runs or 30 s (parser) / 15 s (decoders).
   echo "== fuzz: configure, build and a short libFuzzer run"
   cmake --preset fuzz -DGK_WERROR=ON >/dev/null
   cmake --build --preset fuzz -j "$jobs"

@@ -28,6 +28,27 @@ target_include_directories(gk_messages SYSTEM PUBLIC ${LCM_INCLUDE_DIRS})
 
 gk_test(NAME messages_test SOURCES test/convert_test.cpp DEPS gk::messages)
 
+# The decoders' fuzz target: messages_fuzz_replay runs it on mutated messages in every
+# build; the `fuzz` preset (GK_FUZZ) builds it with libFuzzer for a coverage-guided run.
+if(GK_BUILD_TESTS)
+  add_executable(messages_fuzz_replay fuzz/decode_fuzz.cpp fuzz/fuzz_replay.cpp)
+  target_link_libraries(messages_fuzz_replay PRIVATE gk::messages)
+  gk_warnings(messages_fuzz_replay)
+  add_test(NAME messages_fuzz_replay COMMAND messages_fuzz_replay --random 20000)
+endif()
+if(GK_FUZZ)
+  target_compile_options(gk_messages PRIVATE -fsanitize=fuzzer-no-link)
+  add_executable(messages_decode_fuzz fuzz/decode_fuzz.cpp)
+  target_link_libraries(messages_decode_fuzz PRIVATE gk::messages)
+  target_compile_options(messages_decode_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_options(messages_decode_fuzz PRIVATE -fsanitize=fuzzer)
+  gk_warnings(messages_decode_fuzz)
+  if(GK_BUILD_TESTS)
+    add_test(NAME messages_decode_fuzz_smoke COMMAND messages_decode_fuzz -seed=1 -runs=300000 -max_total_time=15 -max_len=4096)
+    set_tests_properties(messages_decode_fuzz_smoke PROPERTIES TIMEOUT 600)
+  endif()
+endif()
+
 # lcm-spy decodes our types once their Java classes are on its classpath: the jar is built
 # when a JDK and Debian's lcm.jar (liblcm-java) are installed (scripts/lcm-spy.sh runs it).
 find_package(Java COMPONENTS Runtime Development QUIET)

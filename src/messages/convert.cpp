@@ -76,10 +76,17 @@ public:
     for (int i = 0; i < 4; ++i) v = (v << 8) | p_[pos_++];
     return static_cast<std::int32_t>(v);
   }
-  /// Skips an LCM string (int32 length including the NUL, then the bytes).
-  bool string() {
+  /// Skips an LCM string (int32 length including the NUL, then the bytes). nullopt if the
+  /// message ends first; otherwise why the length cannot be right, or empty. (lcm-gen's
+  /// decoder computes length - 1 before checking: INT_MIN overflows there.)
+  std::optional<std::string> string(const char* type, const char* field) {
     const std::optional<std::int32_t> n = int32();
-    return n && *n > 0 && skip(static_cast<std::size_t>(*n));
+    if (!n) return std::nullopt;
+    if (*n <= 0 || static_cast<std::size_t>(*n) > left())
+      return fmt::format("{}: {} has a length of {} bytes, not 1 .. the {} left in the message", type, field, *n,
+                         left());
+    skip(static_cast<std::size_t>(*n));
+    return std::string();
   }
   std::size_t left() const { return size_ - pos_; }
 
@@ -94,8 +101,37 @@ std::string checkDetectionsCounts(const void* data, std::size_t size) {
   Peek k(data, size);
   std::optional<std::int32_t> n;
   if (k.int64() != gklcm::detections_t::getHash()) return {};  // another type: the decoder says so
-  if (!k.skip(8) || !k.string() || !k.skip(8 + 8) || !(n = k.int32())) return {};  // the decoder says truncated
+  if (!k.skip(8)) return {};                                  // cut short: the decoder says so
+  const std::optional<std::string> camera = k.string("detections_t", "camera");
+  if (!camera || !camera->empty()) return camera.value_or("");
+  if (!k.skip(8 + 8) || !(n = k.int32())) return {};
   if (*n < 0 || *n > kMaxBalls) return fmt::format("detections_t: num_balls {} is outside 0..{}", *n, kMaxBalls);
+  return {};
+}
+
+/// Why an arm_status_t's detail string cannot be right, or empty.
+std::string checkArmStatusCounts(const void* data, std::size_t size) {
+  Peek k(data, size);
+  if (k.int64() != gklcm::arm_status_t::getHash()) return {};
+  if (!k.skip(8 + 8 + 1 + 24 + 24 + 1)) return {};
+  return k.string("arm_status_t", "detail").value_or("");
+}
+
+/// Why a calibration_t's camera string cannot be right, or empty.
+std::string checkCalibrationCounts(const void* data, std::size_t size) {
+  Peek k(data, size);
+  if (k.int64() != gklcm::calibration_t::getHash()) return {};
+  if (!k.skip(8)) return {};
+  return k.string("calibration_t", "camera").value_or("");
+}
+
+/// Why a world_state_t's ball count cannot be right, or empty.
+std::string checkWorldCounts(const void* data, std::size_t size) {
+  Peek k(data, size);
+  std::optional<std::int32_t> n;
+  if (k.int64() != gklcm::world_state_t::getHash()) return {};
+  if (!k.skip(8 + 8) || !(n = k.int32())) return {};
+  if (*n < 0 || *n > kMaxBalls) return fmt::format("world_state_t: num_balls {} is outside 0..{}", *n, kMaxBalls);
   return {};
 }
 
@@ -105,7 +141,10 @@ std::string checkFrameCounts(const void* data, std::size_t size) {
   Peek k(data, size);
   std::optional<std::int32_t> color, depth;
   if (k.int64() != gklcm::rgbd_frame_t::getHash()) return {};
-  if (!k.skip(8) || !k.string() || !k.skip(8 + 8 + kIntrinsics) || !(color = k.int32())) return {};
+  if (!k.skip(8)) return {};
+  const std::optional<std::string> camera = k.string("rgbd_frame_t", "camera");
+  if (!camera || !camera->empty()) return camera.value_or("");
+  if (!k.skip(8 + 8 + kIntrinsics) || !(color = k.int32())) return {};
   if (*color < 0 || static_cast<std::size_t>(*color) > k.left())
     return fmt::format("rgbd_frame_t: color_size {} bytes is negative or beyond the message's {} bytes", *color, size);
   if (!k.skip(static_cast<std::size_t>(*color)) || !k.skip(kIntrinsics + 8) || !(depth = k.int32())) return {};
@@ -262,6 +301,10 @@ std::vector<std::uint8_t> encodeWorld(const WorldState& world, std::int64_t utim
 
 Decoded<WorldState> decodeWorld(const void* data, std::size_t size) {
   Decoded<WorldState> out;
+  if (data && size >= 8 && size <= kMaxMessageBytes) {
+    out.error = checkWorldCounts(data, size);
+    if (!out.error.empty()) return out;
+  }
   const std::optional<gklcm::world_state_t> m = decodeRaw<gklcm::world_state_t>(data, size, "world_state_t", out.error);
   if (m) out.utime = m->utime;
   if (!m) return out;
@@ -313,6 +356,10 @@ std::vector<std::uint8_t> encodeArmStatus(const ArmStatus& status, double t, std
 
 Decoded<TimedArmStatus> decodeArmStatus(const void* data, std::size_t size) {
   Decoded<TimedArmStatus> out;
+  if (data && size >= 8 && size <= kMaxMessageBytes) {
+    out.error = checkArmStatusCounts(data, size);
+    if (!out.error.empty()) return out;
+  }
   const std::optional<gklcm::arm_status_t> m = decodeRaw<gklcm::arm_status_t>(data, size, "arm_status_t", out.error);
   if (m) out.utime = m->utime;
   if (!m) return out;
@@ -353,6 +400,10 @@ std::vector<std::uint8_t> encodeCalibration(const std::string& camera, const Cal
 
 Decoded<CameraCalibration> decodeCalibration(const void* data, std::size_t size) {
   Decoded<CameraCalibration> out;
+  if (data && size >= 8 && size <= kMaxMessageBytes) {
+    out.error = checkCalibrationCounts(data, size);
+    if (!out.error.empty()) return out;
+  }
   const std::optional<gklcm::calibration_t> m = decodeRaw<gklcm::calibration_t>(data, size, "calibration_t", out.error);
   if (m) out.utime = m->utime;
   if (!m) return out;

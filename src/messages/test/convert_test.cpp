@@ -242,7 +242,11 @@ TEST(Messages, HostileCountsWithAValidFingerprintAreRefused) {
   bytes[8 + 8 + 3] = 0;  // the camera string's length (big-endian int32 after hash and utime): 0
   d = decodeDetections(bytes.data(), bytes.size());
   EXPECT_FALSE(d.value);
-  EXPECT_NE(d.error.find("do not decode"), std::string::npos) << d.error;
+  EXPECT_NE(d.error.find("camera has a length of 0 bytes"), std::string::npos) << d.error;
+  bytes[8 + 8] = 0x80;  // INT_MIN: lcm-gen's decoder would overflow computing length - 1
+  d = decodeDetections(bytes.data(), bytes.size());
+  EXPECT_FALSE(d.value);
+  EXPECT_NE(d.error.find("camera has a length of -2147483648"), std::string::npos) << d.error;
 
   RgbdFrame f = sampleRgbd(16, 16);
   bytes = encodeFrame(f, 1);
