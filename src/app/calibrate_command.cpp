@@ -8,11 +8,13 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <lcm/lcm-cpp.hpp>
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include "calibrate_command.hpp"
 #include "command_io.hpp"
+#include "gk/messages/convert.hpp"
 #include "gk/sim/camera_model.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/vision/calibration.hpp"
@@ -174,12 +176,22 @@ std::vector<BallState> calibrationBalls(const Config& c) {
   return balls;
 }
 
-/// Writes the configuration with `camera` replaced by the calibrated pose.
-void applyPose(CameraConfig& cam, const CalibrationResult& r) {
-  cam.position = {r.p_WC.x(), r.p_WC.y(), r.p_WC.z()};
-  cam.roll_deg = radToDeg(r.roll);
-  cam.pitch_deg = radToDeg(r.pitch);
-  cam.yaw_deg = radToDeg(r.yaw);
+/// With --publish: the result on GK_CALIBRATION, for a running `goalkeeper vision` to take.
+int publishCalibration(const CalibrateOptions& o, const Config& config, const std::string& camera,
+                       const CalibrationResult& r) {
+  if (!o.publish) return kExitOk;
+  lcm::LCM bus(config.lcm.url);
+  if (!bus.good()) {
+    spdlog::error("--publish: lcm.url {}: cannot open the LCM provider", config.lcm.url);
+    return kExitFailure;
+  }
+  const std::vector<std::uint8_t> bytes = msg::encodeCalibration(camera, r, msg::utimeNow());
+  bus.publish(msg::kCalibrationChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  std::fputs(fmt::format("published camera {}'s calibration on {} ({})\n", camera, msg::kCalibrationChannel,
+                         config.lcm.url)
+                 .c_str(),
+             stdout);
+  return kExitOk;
 }
 
 int solveAndWrite(const CalibrationMeasurements& m, const std::map<BallColor, Vec3>& truth, const Config& config,
@@ -210,7 +222,15 @@ int runCalibrateSolve(const CalibrateOptions& o) {
     spdlog::error("--measurements {}", e.what());
     return kExitUsage;
   }
-  return solveAndWrite(m, truth, *config, o.out_path);
+  CalibrationResult r;
+  if (const int rc = solveAndWrite(m, truth, *config, o.out_path, &r); rc != kExitOk) return rc;
+  Config named = *config;
+  const CameraConfig* cam = cameraNamed(named, o.camera);
+  if (!cam) {
+    spdlog::error("--camera {}: no camera of that name (configured: {})", o.camera, cameraNames(named));
+    return kExitUsage;
+  }
+  return publishCalibration(o, *config, cam->name, r);
 }
 
 int runCalibrate(const CalibrateOptions& o) {
@@ -292,7 +312,8 @@ int runCalibrate(const CalibrateOptions& o) {
                    .c_str(),
                stdout);
   }
-  applyPose(*cam, r);
+  applyCalibration(*cam, r);
+  if (const int rc = publishCalibration(o, config, cam->name, r); rc != kExitOk) return rc;
   if (o.out_path.empty()) return kExitOk;
   if (const int rc = writeTextFile(o.out_path, writeConfigYaml(config)); rc != kExitOk) return rc;
   std::fputs(fmt::format("wrote {}: the configuration with camera {} calibrated (use --config {})\n", o.out_path,

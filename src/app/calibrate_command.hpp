@@ -17,6 +17,7 @@ struct CalibrateOptions {
   std::string measurements_path;   ///< solve --measurements.
   double tolerance = 0.02;         ///< check --tolerance, metres.
   std::string truth_config_path;   ///< check --truth-config: where the simulated cameras really stand.
+  bool publish = false;            ///< --publish: the result on GK_CALIBRATION (lcm.url) for `goalkeeper vision`.
 };
 
 /// `goalkeeper calibrate`: collect, solve, report, write the calibrated configuration.

@@ -118,9 +118,12 @@ int main(int argc, char** argv) {
       ->expected(6);
   cal_cmd->add_option("--out", cal.out_path, "write the configuration with this camera calibrated to FILE");
   cal_cmd->add_option("--save-measurements", cal.measurements_out, "write the collected samples (calibrate solve's input)");
+  cal_cmd->add_flag("--publish", cal.publish, "also publish the result on GK_CALIBRATION (lcm.url): a running `goalkeeper vision` takes it");
   CLI::App* cal_solve = cal_cmd->add_subcommand("solve", "solve from recorded measurements (YAML: planes, balls, truth)");
   addConfigOptions(cal_solve, cal.config);
   cal_solve->add_option("--measurements", cal.measurements_path, "YAML with planes, balls and truth")->required();
+  cal_solve->add_option("--camera", cal.camera, "the camera measured, for --publish (default: camera)");
+  cal_solve->add_flag("--publish", cal.publish, "also publish the result on GK_CALIBRATION (lcm.url)");
   cal_solve->add_option("--out", cal.out_path, "write rotation, translation, height, roll, pitch, yaw, transformed");
   CLI::App* cal_check = cal_cmd->add_subcommand("check", "do all configured cameras see the calibration balls in the same place?");
   addConfigOptions(cal_check, cal.config);

@@ -4,12 +4,16 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
+#include "gk/vision/calibration.hpp"
 
 namespace gk {
 
-VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames) : lcm_(lcm), frames_(frames) {
-  detectors_.emplace(config.camera.name, BallDetector(config.camera, config.vision));
-  for (const CameraConfig& c : config.extra_cameras) detectors_.emplace(c.name, BallDetector(c, config.vision));
+VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
+    : lcm_(lcm), frames_(frames), vision_(config.vision) {
+  cameras_.emplace(config.camera.name, config.camera);
+  for (const CameraConfig& c : config.extra_cameras) cameras_.emplace(c.name, c);
+  for (const auto& [name, c] : cameras_) detectors_.emplace(name, BallDetector(c, vision_));
+  calibration_sub_ = subscribeLcm<VisionNode, &VisionNode::onCalibration>(lcm_, msg::kCalibrationChannel, this);
   // A few frames at most: when detection falls behind, the oldest frames are the ones to drop.
   if (frames_) frames_sub_ = subscribeLcm<VisionNode, &VisionNode::onFrame>(*frames_, msg::kFramesChannel, this, 4);
 }
@@ -44,6 +48,40 @@ void VisionNode::onFrame(const void* data, std::size_t size, const std::string& 
     return;
   }
   process(*f.value);
+}
+
+const CameraConfig* VisionNode::camera(const std::string& name) const {
+  const auto it = cameras_.find(name);
+  return it == cameras_.end() ? nullptr : &it->second;
+}
+
+void VisionNode::onCalibration(const void* data, std::size_t size, const std::string& channel) {
+  const msg::Decoded<msg::CameraCalibration> c = msg::decodeCalibration(data, size);
+  if (!c.value) {
+    ++stats_.rejected;
+    spdlog::warn("{}: message refused: {}", channel, c.error);
+    return;
+  }
+  const auto it = cameras_.find(c.value->camera);
+  if (it == cameras_.end()) {
+    spdlog::warn("{}: camera '{}' is not configured here; calibration ignored", channel, c.value->camera);
+    return;
+  }
+  CameraConfig calibrated = it->second;
+  applyCalibration(calibrated, c.value->result);
+  try {
+    detectors_.insert_or_assign(calibrated.name, BallDetector(calibrated, vision_));
+  } catch (const std::exception& e) {
+    ++stats_.rejected;
+    spdlog::warn("{}: camera '{}': the calibrated pose is refused: {}", channel, calibrated.name, e.what());
+    return;
+  }
+  it->second = calibrated;
+  ++stats_.calibrations;
+  spdlog::info("{}: camera '{}' calibrated: at ({:.3f}, {:.3f}, {:.3f}) m, roll {:.2f}, pitch {:.2f}, yaw {:.2f} deg "
+               "(not saved: write it with calibrate --out)",
+               channel, calibrated.name, calibrated.position[0], calibrated.position[1], calibrated.position[2],
+               calibrated.roll_deg, calibrated.pitch_deg, calibrated.yaw_deg);
 }
 
 bool VisionNode::spinOnce(double timeout) {

@@ -367,4 +367,11 @@ std::string CalibrationCollector::progress() const {
 
 const CalibrationMeasurements& CalibrationCollector::measurements() const { return impl_->m; }
 
+void applyCalibration(CameraConfig& camera, const CalibrationResult& r) {
+  camera.position = {r.p_WC.x(), r.p_WC.y(), r.p_WC.z()};
+  camera.roll_deg = radToDeg(r.roll);
+  camera.pitch_deg = radToDeg(r.pitch);
+  camera.yaw_deg = radToDeg(r.yaw);
+}
+
 } // namespace gk

@@ -1,7 +1,8 @@
 #pragma once
 /// The vision process's shell (report Fig. 3): RGB-D frames in (over LCM from `sim --lcm`,
 /// or handed over by a local frame source), the ball detector of the frame's camera in
-/// between, the detections out on GK_DETECTIONS.
+/// between, the detections out on GK_DETECTIONS. A camera pose on GK_CALIBRATION
+/// (`goalkeeper calibrate --publish`) replaces that camera's from the next frame on.
 #include <map>
 #include <set>
 #include <string>
@@ -30,21 +31,29 @@ public:
   bool spinOnce(double timeout);
 
   struct Stats {
+    long calibrations = 0; ///< Camera poses taken from GK_CALIBRATION.
     long frames = 0;     ///< Frames detected and published.
     long balls = 0;      ///< Ball detections published.
     long rejected = 0;   ///< Frames refused: malformed, oversized, unknown camera, wrong size.
   };
   const Stats& stats() const { return stats_; }
 
+  /// The configured camera of that name as the detector uses it now (with any calibration taken).
+  const CameraConfig* camera(const std::string& name) const;
+
 private:
   void onFrame(const void* data, std::size_t size, const std::string& channel);
+  void onCalibration(const void* data, std::size_t size, const std::string& channel);
 
   lcm::LCM& lcm_;
   lcm::LCM* frames_;
+  VisionConfig vision_;
+  std::map<std::string, CameraConfig> cameras_;    ///< By camera name.
   std::map<std::string, BallDetector> detectors_;  ///< By camera name.
   std::set<std::string> unknown_cameras_;          ///< Named once in the log each.
   Stats stats_;
   LcmSubscription frames_sub_;
+  LcmSubscription calibration_sub_;
 };
 
 } // namespace gk

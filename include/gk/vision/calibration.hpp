@@ -119,6 +119,11 @@ struct CalibrationResult {
   std::map<BallColor, std::pair<std::size_t, std::size_t>> balls_kept; ///< (kept, total) per colour.
 };
 
+/// Puts `camera` where a calibration found it: position, roll, pitch and yaw (the
+/// configuration's pose convention); its imagers and everything else stay.
+struct CameraConfig;  // gk/vision/config.hpp, which includes this header for CalibrationConfig
+void applyCalibration(CameraConfig& camera, const CalibrationResult& r);
+
 /// Solves the calibration (report II.A.2, right-handed): planes clustered by height, roll
 /// and pitch; ball centres clustered per colour; tilt from the plane normal; yaw by
 /// aligning the measured ball layout (levelled) with the true one (the vector between two

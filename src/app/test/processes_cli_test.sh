@@ -30,6 +30,18 @@ else
   echo "SKIP: $bag is absent: the recording checks of run and vision --bag are skipped"
 fi
 
+# `calibrate --publish` into a running vision process: it takes the camera's new pose.
+"$gk" vision --lcm-url "$url" --seconds 60 >"$tmp/vcal.out" 2>"$tmp/vcal.err" &
+vcal=$!
+for _ in $(seq 100); do grep -q "frames from" "$tmp/vcal.err" 2>/dev/null && break; sleep 0.1; done
+"$gk" calibrate --samples 20 --sim-pose -0.32,0.01,0.36,1,19,2 --set "lcm.url=$url" --publish >"$tmp/cal.out" 2>&1
+check "calibrate --publish exits 0" test $? -eq 0
+check "calibrate --publish says so" grep -q "published camera front's calibration on GK_CALIBRATION" "$tmp/cal.out"
+for _ in $(seq 50); do grep -q "calibrated: at" "$tmp/vcal.err" && break; sleep 0.1; done
+kill -INT "$vcal"
+wait "$vcal"
+check "vision took the published calibration" grep -q "GK_CALIBRATION: camera 'front' calibrated: at (-0.3[12]" "$tmp/vcal.err"
+
 "$gk" arm --port /nonexistent/ttyUSB9 --lcm-url "$url" >/dev/null 2>"$tmp/arm.err"
 check "arm: a missing port exits 1" test $? -eq 1
 check "arm: the error names the port" grep -q -- "--port /nonexistent/ttyUSB9" "$tmp/arm.err"

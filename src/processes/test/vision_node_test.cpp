@@ -9,6 +9,7 @@
 
 #include "gk/messages/convert.hpp"
 #include "gk/sim/rgbd_camera.hpp"
+#include "gk/vision/calibration.hpp"
 
 namespace gk {
 namespace {
@@ -67,6 +68,53 @@ TEST(VisionNode, DetectsFramesFromLcm) {
   EXPECT_EQ(heard.frames.size(), 1u);
   EXPECT_EQ(node.stats().frames, 1);
   EXPECT_EQ(node.stats().rejected, 2);
+}
+
+// A calibration on GK_CALIBRATION moves that camera for the frames after it: the same
+// frame detected with the camera 10 cm further left puts the ball 10 cm further left.
+TEST(VisionNode, TakesACalibrationFromLcm) {
+  Config config;
+  lcm::LCM bus("memq://");
+  lcm::LCM frames("memq://");
+  VisionNode node(config, bus, &frames);
+  DetectionsHeard heard;
+  const LcmSubscription sub = subscribeLcm<DetectionsHeard, &DetectionsHeard::on>(bus, msg::kDetectionsChannel, &heard);
+  std::vector<BallState> balls(1);
+  balls[0].color = BallColor::Blue;
+  balls[0].p = Vec2(1.1, -0.1);
+  D435Renderer renderer(config.camera, config.sim);
+  Rng rng(5);
+  RgbdFrame frame;
+  renderer.render(Scene{&balls, {}, config.sim.ball.radius}, 1.0, 1, rng, frame);
+  frame.camera = config.camera.name;
+  const std::vector<std::uint8_t> f = msg::encodeFrame(frame, 1);
+  frames.publish(msg::kFramesChannel, f.data(), static_cast<unsigned>(f.size()));
+  node.spinOnce(0.0);
+
+  CalibrationResult r;
+  r.R_WC = config.camera.R_WC();
+  r.p_WC = Vec3(config.camera.position[0], config.camera.position[1] + 0.1, config.camera.position[2]);
+  r.roll = degToRad(config.camera.roll_deg);
+  r.pitch = degToRad(config.camera.pitch_deg);
+  r.yaw = degToRad(config.camera.yaw_deg);
+  const std::vector<std::uint8_t> c = msg::encodeCalibration(config.camera.name, r, 2);
+  bus.publish(msg::kCalibrationChannel, c.data(), static_cast<unsigned>(c.size()));
+  const std::vector<std::uint8_t> other = msg::encodeCalibration("no-such-camera", r, 3);
+  bus.publish(msg::kCalibrationChannel, other.data(), static_cast<unsigned>(other.size()));
+  node.spinOnce(0.0);
+  EXPECT_EQ(node.stats().calibrations, 1);
+  ASSERT_NE(node.camera(config.camera.name), nullptr);
+  EXPECT_NEAR(node.camera(config.camera.name)->position[1], config.camera.position[1] + 0.1, 1e-12);
+
+  frames.publish(msg::kFramesChannel, f.data(), static_cast<unsigned>(f.size()));
+  node.spinOnce(0.0);
+  spinLcm(bus, 0.0);
+  ASSERT_EQ(heard.frames.size(), 2u);
+  ASSERT_EQ(heard.frames[0].balls.size(), 1u);
+  ASSERT_EQ(heard.frames[1].balls.size(), 1u);
+  const Vec3 moved = heard.frames[1].balls[0].p_W - heard.frames[0].balls[0].p_W;
+  EXPECT_NEAR(moved.x(), 0.0, 1e-9);
+  EXPECT_NEAR(moved.y(), 0.1, 1e-9);
 }
 
 } // namespace
