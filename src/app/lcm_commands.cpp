@@ -20,6 +20,7 @@
 #include "gk/drivers/dynamixel/servo_bus.hpp"
 #include "gk/messages/convert.hpp"
 #include "gk/processes/arm_node.hpp"
+#include "gk/processes/peer_watch.hpp"
 #include "gk/processes/planner_node.hpp"
 #include "gk/processes/replay.hpp"
 #include "gk/processes/sim_server.hpp"
@@ -105,25 +106,18 @@ int runVisionProcess(const VisionOptions& o) {
   } else {
     spdlog::info("vision on {}: frames from {} on {}", config->lcm.url, msg::kFramesChannel, config->lcm.frames_url);
     const double start = epochSeconds();
-    double last_frame = start;
+    PeerWatch frames_watch(msg::kFramesChannel, "frames", "is the camera (or `sim --lcm`) running?",
+                           config->lcm.peer_timeout);
     long frames_seen = 0;
-    bool quiet_said = false;
     while (!stopRequested() && !timeUp(o.process, start)) {
       if (!node->spinOnce(0.1)) {
         spdlog::error("lcm.url {}: the LCM provider failed", config->lcm.url);
         return kExitFailure;
       }
       const long seen = node->stats().frames + node->stats().rejected;
-      if (seen != frames_seen) {
-        if (quiet_said) spdlog::info("{}: frames are back", msg::kFramesChannel);
-        frames_seen = seen;
-        last_frame = epochSeconds();
-        quiet_said = false;
-      } else if (!quiet_said && epochSeconds() - last_frame > config->lcm.peer_timeout && frames_seen > 0) {
-        spdlog::warn("{}: no frames for {:.1f} s: is the camera (or `sim --lcm`) running? Waiting.",
-                     msg::kFramesChannel, epochSeconds() - last_frame);
-        quiet_said = true;
-      }
+      if (seen != frames_seen) frames_watch.heard(epochSeconds());
+      frames_seen = seen;
+      frames_watch.check(epochSeconds());
     }
   }
   const VisionNode::Stats& s = node->stats();

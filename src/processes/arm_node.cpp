@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
+#include "gk/processes/peer_watch.hpp"
 
 namespace gk {
 
@@ -17,11 +18,7 @@ ArmNode::ArmNode(const Config& config, lcm::LCM& lcm, ServoBus& bus)
 
 void ArmNode::onPlan(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<Plan> p = msg::decodePlan(data, size);
-  if (!p.value) {
-    ++rejected_;
-    spdlog::warn("{}: message refused: {}", channel, p.error);
-    return;
-  }
+  if (refused(p, channel, rejected_)) return;
   plan_ = *p.value;
   t_plan_received_ = t_now_;
   ++plans_;

@@ -15,6 +15,7 @@
 #include "gk/drivers/dynamixel/emulator.hpp"
 #include "gk/drivers/dynamixel/pty_emulator.hpp"
 #include "gk/messages/convert.hpp"
+#include "gk/processes/peer_watch.hpp"
 #include "gk/sim/camera_model.hpp"
 #include "gk/sim/capture_worker.hpp"
 #include "gk/sim/rgbd_camera.hpp"
@@ -43,7 +44,9 @@ struct Camera {
 } // namespace
 
 SimServer::SimServer(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
-    : config_(config), lcm_(lcm), frames_(frames), runner_(config) {
+    : config_(config), lcm_(lcm), frames_(frames), runner_(config),
+      arm_watch_(msg::kArmStatusChannel, "arm status messages", "is `goalkeeper arm` still running? The world keeps running.",
+                 config.lcm.peer_timeout) {
   if (config_.sim.sensor == SensorKind::Rgbd && !frames_)
     throw std::invalid_argument("sim --lcm: rendered frames (sim.sensor rgbd) need an LCM for lcm.frames_url");
   SimServoBus ideal(config_.arm);
@@ -77,24 +80,14 @@ const std::string& SimServer::servoPort() const { return pty_->path(); }
 
 void SimServer::onArmStatus(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<msg::TimedArmStatus> s = msg::decodeArmStatus(data, size);
-  if (!s.value) {
-    ++stats_.rejected;
-    spdlog::warn("{}: message refused: {}", channel, s.error);
-    return;
-  }
+  if (refused(s, channel, stats_.rejected)) return;
   ++stats_.arm_status;
-  if (arm_gone_) spdlog::info("{}: the arm is back", channel);
-  arm_gone_ = false;
-  last_status_wall_ = epochNow();
+  arm_watch_.heard(epochNow());
 }
 
 void SimServer::spin() {
   if (!spinLcm(lcm_, 0.0)) spdlog::error("lcm: the provider failed; the world keeps running");
-  if (last_status_wall_ > 0.0 && !arm_gone_ && epochNow() - last_status_wall_ > config_.lcm.peer_timeout) {
-    arm_gone_ = true;
-    spdlog::warn("{}: no arm status for {:.1f} s: is `goalkeeper arm` still running? The world keeps running.",
-                 msg::kArmStatusChannel, epochNow() - last_status_wall_);
-  }
+  arm_watch_.check(epochNow());
 }
 
 bool SimServer::waitForArm(double timeout, const std::atomic<bool>& stop) {

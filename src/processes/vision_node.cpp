@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/messages/convert.hpp"
+#include "gk/processes/peer_watch.hpp"
 #include "gk/vision/calibration.hpp"
 
 namespace gk {
@@ -42,11 +43,7 @@ bool VisionNode::process(const RgbdFrame& frame) {
 
 void VisionNode::onFrame(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<RgbdFrame> f = msg::decodeFrame(data, size);
-  if (!f.value) {
-    ++stats_.rejected;
-    spdlog::warn("{}: message refused: {}", channel, f.error);
-    return;
-  }
+  if (refused(f, channel, stats_.rejected)) return;
   process(*f.value);
 }
 
@@ -57,11 +54,7 @@ const CameraConfig* VisionNode::camera(const std::string& name) const {
 
 void VisionNode::onCalibration(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<msg::CameraCalibration> c = msg::decodeCalibration(data, size);
-  if (!c.value) {
-    ++stats_.rejected;
-    spdlog::warn("{}: message refused: {}", channel, c.error);
-    return;
-  }
+  if (refused(c, channel, stats_.rejected)) return;
   const auto it = cameras_.find(c.value->camera);
   if (it == cameras_.end()) {
     spdlog::warn("{}: camera '{}' is not configured here; calibration ignored", channel, c.value->camera);

@@ -10,6 +10,7 @@
 #include "gk/config/config.hpp"
 
 #include "gk/processes/lcm_subscribe.hpp"
+#include "gk/processes/peer_watch.hpp"
 
 namespace gk {
 
@@ -46,10 +47,8 @@ private:
   std::function<double()> clock_;
   std::unique_ptr<Planner> planner_;
   Stats stats_;
-  double last_detections_ = -1.0; ///< Seconds, clock_; negative before any.
-  bool detections_gone_ = false;
-  double last_arm_ = -1.0;        ///< Seconds, clock_; negative before any arm status.
-  bool arm_gone_ = false;
+  PeerWatch detections_watch_;
+  PeerWatch arm_watch_;
   LcmSubscription detections_sub_;
   LcmSubscription arm_sub_;
 };

@@ -13,6 +13,7 @@
 #include "gk/sim/match.hpp"
 
 #include "gk/processes/lcm_subscribe.hpp"
+#include "gk/processes/peer_watch.hpp"
 
 namespace gk {
 
@@ -70,8 +71,7 @@ private:
   std::unique_ptr<dxl::EmulatedBus> bus_;
   std::unique_ptr<dxl::PtyEmulator> pty_;
   Stats stats_;
-  double last_status_wall_ = -1.0; ///< Seconds since the epoch; negative before any.
-  bool arm_gone_ = false;
+  PeerWatch arm_watch_;  ///< On the wall clock (epoch seconds).
   LcmSubscription arm_sub_;
 };
 
