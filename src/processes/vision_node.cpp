@@ -20,6 +20,7 @@ VisionNode::VisionNode(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
 }
 
 bool VisionNode::process(const RgbdFrame& frame) {
+  const std::lock_guard lock(mutex_);
   const auto it = detectors_.find(frame.camera);
   if (it == detectors_.end()) {
     ++stats_.rejected;
@@ -43,16 +44,21 @@ bool VisionNode::process(const RgbdFrame& frame) {
 
 void VisionNode::onFrame(const void* data, std::size_t size, const std::string& channel) {
   const msg::Decoded<RgbdFrame> f = msg::decodeFrame(data, size);
-  if (refused(f, channel, stats_.rejected)) return;
+  {
+    const std::lock_guard lock(mutex_);
+    if (refused(f, channel, stats_.rejected)) return;
+  }
   process(*f.value);
 }
 
 const CameraConfig* VisionNode::camera(const std::string& name) const {
+  const std::lock_guard lock(mutex_);
   const auto it = cameras_.find(name);
   return it == cameras_.end() ? nullptr : &it->second;
 }
 
 void VisionNode::onCalibration(const void* data, std::size_t size, const std::string& channel) {
+  const std::lock_guard lock(mutex_);
   const msg::Decoded<msg::CameraCalibration> c = msg::decodeCalibration(data, size);
   if (refused(c, channel, stats_.rejected)) return;
   const auto it = cameras_.find(c.value->camera);

@@ -4,6 +4,7 @@
 /// between, the detections out on GK_DETECTIONS. A camera pose on GK_CALIBRATION
 /// (`goalkeeper calibrate --publish`) replaces that camera's from the next frame on.
 #include <map>
+#include <mutex>
 #include <set>
 #include <string>
 
@@ -25,7 +26,8 @@ public:
   VisionNode& operator=(const VisionNode&) = delete;
 
   /// Detects the balls of one frame and publishes them; false (logged, counted) for a frame
-  /// of an unknown camera or one its detector refuses. Never throws.
+  /// of an unknown camera or one its detector refuses. Never throws. May run on a camera
+  /// thread while another thread spins (a calibration then waits for the frame).
   bool process(const RgbdFrame& frame);
   /// Handles the frames that arrive within `timeout` seconds; false if LCM itself failed.
   bool spinOnce(double timeout);
@@ -36,7 +38,10 @@ public:
     long balls = 0;      ///< Ball detections published.
     long rejected = 0;   ///< Frames refused: malformed, oversized, unknown camera, wrong size.
   };
-  const Stats& stats() const { return stats_; }
+  Stats stats() const {
+    const std::lock_guard lock(mutex_);
+    return stats_;
+  }
 
   /// The configured camera of that name as the detector uses it now (with any calibration taken).
   const CameraConfig* camera(const std::string& name) const;
@@ -48,6 +53,7 @@ private:
   lcm::LCM& lcm_;
   lcm::LCM* frames_;
   VisionConfig vision_;
+  mutable std::mutex mutex_;                       ///< Guards cameras_, detectors_ and stats_.
   std::map<std::string, CameraConfig> cameras_;    ///< By camera name.
   std::map<std::string, BallDetector> detectors_;  ///< By camera name.
   std::set<std::string> unknown_cameras_;          ///< Named once in the log each.
