@@ -344,9 +344,9 @@ int runReplay(const ReplayOptions& o) {
     }
   }
   std::fputs(fmt::format("{}: {} events over {:.1f} s: {} detection frames planned on, {} arm status, {} logged plans, "
-                         "{} other, {} refused\n",
-                         o.log, r.events, r.t_last - r.t_first, r.frames, r.arm_status, r.logged_plans, r.other,
-                         r.rejected)
+                         "{} world states, {} other, {} refused\n",
+                         o.log, r.events, r.t_last - r.t_first, r.frames, r.arm_status, r.logged_plans, r.logged_worlds,
+                         r.other, r.rejected)
                  .c_str(),
              stdout);
   if (r.compared > 0) {
@@ -363,7 +363,7 @@ int runReplay(const ReplayOptions& o) {
     }
     std::fputs("\n", stdout);
   } else {
-    std::fputs("no logged plans to compare with (record GK_PLAN too)\n", stdout);
+    std::fputs("no logged plans to compare with (record GK_WORLD or GK_PLAN too)\n", stdout);
   }
   std::fputs(fmt::format("controller ({} arm state): {} cycles, {} with the target out of reach, {} sent home\n",
                          o.arm == "log" ? "planner given the logged" : "planner given the replayed", r.cycles,

@@ -1,6 +1,7 @@
 #include "gk/processes/replay.hpp"
 
 #include <cmath>
+#include <map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -55,6 +56,14 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
   // The last decision no logged plan has answered yet, -1 for none (a plain index: GCC 12
   // misreads an optional here as maybe uninitialised).
   long unanswered = -1;
+  // Plans paired by order (GK_PLAN), used only when the log holds no world states.
+  long compared_by_order = 0;
+  long agreeing_by_order = 0;
+  std::optional<long> first_by_order;
+  // Decisions by their frame's publish time (us), and the logged world states: each world
+  // state names the frame it answered by that time, whatever order the log holds them in.
+  std::multimap<std::int64_t, std::size_t> decision_at;
+  std::vector<std::pair<std::int64_t, Plan>> worlds;
   const auto refuse = [&](const LogEvent& e, const std::string& why) {
     ++report.rejected;
     if (report.rejected <= 10) spdlog::warn("log event {} ({}, byte {}): message refused: {}", e.eventnum, e.channel, e.offset, why);
@@ -107,6 +116,7 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
       }
       t_last_plan = t;
       unanswered = static_cast<long>(report.decisions.size());
+      decision_at.emplace(d.utime, report.decisions.size());
       report.decisions.push_back(dec);
     } else if (e.channel == msg::kArmStatusChannel) {
       const msg::Decoded<msg::TimedArmStatus> a = msg::decodeArmStatus(e.data.data(), e.data.size());
@@ -126,14 +136,39 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
       // A plan answers the last detection frame before it in the log; a plan with none
       // unanswered before it (its frame was not recorded) is not compared.
       if (unanswered >= 0) {
-        ++report.compared;
-        if (samePlan(report.decisions[static_cast<std::size_t>(unanswered)], *p.value)) ++report.agreeing;
-        else if (!report.first_disagreement) report.first_disagreement = unanswered;
+        ++compared_by_order;
+        if (samePlan(report.decisions[static_cast<std::size_t>(unanswered)], *p.value)) ++agreeing_by_order;
+        else if (!first_by_order) first_by_order = unanswered;
         unanswered = -1;
       }
+    } else if (e.channel == msg::kWorldChannel) {
+      const msg::Decoded<msg::WorldState> w = msg::decodeWorld(e.data.data(), e.data.size());
+      if (!w.value) {
+        refuse(e, w.error);
+        continue;
+      }
+      ++report.logged_worlds;
+      worlds.emplace_back(std::llround(w.value->t * 1e6), w.value->plan);
     } else {
       ++report.other;
     }
+  }
+  if (worlds.empty()) {
+    report.compared = compared_by_order;
+    report.agreeing = agreeing_by_order;
+    report.first_disagreement = first_by_order;
+    return report;
+  }
+  // With world states: each is paired with the decision for the same frame.
+  for (const auto& [utime, plan] : worlds) {
+    const auto it = decision_at.find(utime);
+    if (it == decision_at.end()) continue;  // its frame was not logged
+    const std::size_t i = it->second;
+    decision_at.erase(it);
+    ++report.compared;
+    if (samePlan(report.decisions[i], plan)) ++report.agreeing;
+    else if (!report.first_disagreement || static_cast<long>(i) < *report.first_disagreement)
+      report.first_disagreement = static_cast<long>(i);
   }
   return report;
 }
@@ -142,6 +177,7 @@ std::string replayJson(const ReplayReport& r) {
   std::string out = "{\n";
   out += fmt::format("  \"events\": {},\n  \"frames\": {},\n  \"arm_status\": {},\n  \"logged_plans\": {},\n", r.events,
                      r.frames, r.arm_status, r.logged_plans);
+  out += fmt::format("  \"logged_worlds\": {},\n", r.logged_worlds);
   out += fmt::format("  \"other\": {},\n  \"rejected\": {},\n  \"compared\": {},\n  \"agreeing\": {},\n", r.other,
                      r.rejected, r.compared, r.agreeing);
   out += fmt::format("  \"first_disagreement\": {},\n", r.first_disagreement ? std::to_string(*r.first_disagreement) : "null");

@@ -3,7 +3,7 @@
 /// the arm controller on a virtual clock, as fast as the machine goes and deterministically:
 /// the same log and configuration give the same decisions, bit for bit. The planner plans on
 /// each detection message's own publish time, as the planner process does, so its decisions
-/// are compared one for one with the plans the log recorded.
+/// are compared one for one with what the log recorded the planner deciding.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,10 +36,14 @@ struct ReplayReport {
   long frames = 0;            ///< Detection frames planned on.
   long arm_status = 0;        ///< Arm status messages in the log.
   long logged_plans = 0;      ///< GK_PLAN messages in the log.
-  long other = 0;             ///< Events on other channels (frames, world state, calibration).
+  long logged_worlds = 0;     ///< GK_WORLD messages in the log.
+  long other = 0;             ///< Events on other channels (frames, calibration).
   long rejected = 0;          ///< Messages refused (malformed, bad values), each logged.
   std::vector<ReplayDecision> decisions;
-  long compared = 0;          ///< Decisions paired with the logged plan that followed them.
+  /// Decisions paired with what the planner logged for the same frame: its GK_WORLD state
+  /// (which names the frame by its publish time), or without any in the log, the GK_PLAN
+  /// that followed the frame.
+  long compared = 0;
   long agreeing = 0;          ///< Of those, the same target (1 um, 1 urad) or both none.
   std::optional<long> first_disagreement; ///< Index into decisions.
   long cycles = 0;            ///< Controller cycles run.

@@ -62,7 +62,11 @@ if [ "$sensor" = rgbd ]; then
   "$gk" vision --lcm-url "$url" --set "lcm.frames_url=$frames_url" >"$tmp/vision.out" 2>"$tmp/vision.err" &
   vision=$!
   pids+=("$vision")
+  wait_for_line "$tmp/vision.err" "frames from" 60
 fi
+# The sim starts its cameras when it hears the arm: the others listen first, so that the
+# planner sees every frame (a sanitizer build takes seconds to start).
+wait_for_line "$tmp/planner.err" "listening" 60
 "$gk" arm --lcm-url "$url" --port "$tmp/servos" >"$tmp/arm.out" 2>"$tmp/arm.err" &
 arm=$!
 pids+=("$arm")
@@ -119,7 +123,7 @@ if [ -n "$have_lcm_tools" ]; then
   "$gk" replay "$tmp/session.log" --quiet --json "$tmp/replay2.json" >/dev/null 2>&1
   check "replay is deterministic (same bytes twice)" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
   url2="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
-  lcm-logger -q --lcm-url="$url2" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN)' -f "$tmp/played.log" &
+  lcm-logger -q --lcm-url="$url2" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN|WORLD)' -f "$tmp/played.log" &
   logger=$!
   pids+=("$logger")
   "$gk" planner --lcm-url "$url2" >"$tmp/planner_played.out" 2>"$tmp/planner_played.err" &

@@ -116,18 +116,31 @@ struct Recorder {
   lcm_eventlog_t* log = nullptr;
   std::int64_t utime = 0;
   int plans_to_drop = 0;  ///< The logger misses this many plans first.
+  /// Each frame is written after the world state that answers it, as two senders on a
+  /// multicast group can reach a logger.
+  bool worlds_first = false;
+  std::vector<std::uint8_t> held;  ///< A detections message waiting for its world state.
   void on(const void* data, std::size_t size, const std::string& channel) {
     if (channel == msg::kPlanChannel && plans_to_drop > 0) {
       --plans_to_drop;
       return;
     }
+    if (worlds_first && channel == msg::kDetectionsChannel) {
+      held.assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+      return;
+    }
     writeEvent(log, utime, channel, data, size);
+    if (worlds_first && channel == msg::kWorldChannel && !held.empty()) {
+      writeEvent(log, utime, msg::kDetectionsChannel, held.data(), held.size());
+      held.clear();
+    }
   }
 };
 
 /// A session as lcm-logger would record it: detections of a shot and arm status in, the
 /// planner node's plans out, all on one in-process LCM. Returns the log's path.
-std::string recordSession(const std::string& name, int plans_to_drop = 0) {
+std::string recordSession(const std::string& name, int plans_to_drop = 0, bool with_worlds = false,
+                          bool worlds_first = false) {
   const std::string path = tempPath(name);
   Config config;
   lcm::LCM bus("memq://");
@@ -136,9 +149,11 @@ std::string recordSession(const std::string& name, int plans_to_drop = 0) {
   Recorder rec;
   rec.log = lcm_eventlog_create(path.c_str(), "w");
   rec.plans_to_drop = plans_to_drop;
+  rec.worlds_first = worlds_first;
   std::vector<LcmSubscription> subs;
   for (const char* ch : {msg::kDetectionsChannel, msg::kArmStatusChannel, msg::kPlanChannel})
     subs.push_back(subscribeLcm<Recorder, &Recorder::on>(bus, ch, &rec));
+  if (with_worlds) subs.push_back(subscribeLcm<Recorder, &Recorder::on>(bus, msg::kWorldChannel, &rec));
   const double t0 = 1.8e9;
   const RollingBall ball{0.0, Vec2(2.2, 0.2), Vec2(-3.0, -0.25), 0.3};
   for (int k = 0; k < 200; ++k) {  // 1 s at 200 Hz of arm status, frames at 60 Hz
@@ -207,6 +222,20 @@ TEST(Replay, AMissedPlanDoesNotShiftThePairing) {
   EXPECT_EQ(r.logged_plans, 53);
   EXPECT_EQ(r.compared, 53);
   EXPECT_EQ(r.agreeing, 53);
+  std::filesystem::remove(path);
+}
+
+// With world states in the log, each decision is paired with the one naming its frame,
+// even where the log holds the answer before the frame (two senders' order is not kept).
+TEST(Replay, PairsByTheWorldStatesFrameTime) {
+  const std::string path = recordSession("worlds.log", 0, true, true);
+  Config config;
+  LcmLogReader log(path);
+  const ReplayReport r = replayLog(config, log);
+  EXPECT_EQ(r.frames, 54);
+  EXPECT_EQ(r.logged_worlds, 54);
+  EXPECT_EQ(r.compared, 54);
+  EXPECT_EQ(r.agreeing, 54);
   std::filesystem::remove(path);
 }
 
