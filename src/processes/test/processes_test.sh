@@ -130,7 +130,10 @@ if [ -n "$have_lcm_tools" ]; then
   planner=$!
   pids+=("$planner")
   wait_for_line "$tmp/planner_played.err" "listening" 30
-  sleep 0.2  # lcm-logger's subscription
+  # lcm-logger says nothing when it is ready: its file exists once it runs; a second more
+  # for its subscription, or it misses the first messages played (it did once, under load).
+  wait_for "$tmp/played.log" 30
+  sleep 1
   lcm-logplayer --lcm-url="$url2" -e '^GK_(DETECTIONS|ARM_STATUS)$' -s 2 "$tmp/session.log" >/dev/null
   sleep 0.5
   kill -INT "$planner" "$logger"
