@@ -77,6 +77,51 @@ int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node
   return visionFromSource(o, config, node, *source);
 }
 
+/// The servos' serial port from --port and --baud, and the driver's options from
+/// --protocol and --timeout-ms; nullptr after logging why the port did not open.
+std::unique_ptr<dxl::SerialPort> openServoPort(const ArmOptions& o, dxl::DynamixelBusOptions& options) {
+  std::unique_ptr<dxl::SerialPort> port;
+  try {
+    port = std::make_unique<dxl::SerialPort>(o.port, o.baud);
+  } catch (const std::exception& e) {
+    spdlog::error("--port {}: {}", o.port, e.what());
+    return nullptr;
+  }
+  for (const std::string& w : port->warnings()) spdlog::warn("{}", w);
+  options.mx28_protocol = o.protocol == 2 ? dxl::Protocol::V2 : dxl::Protocol::V1;
+  options.client.extra_timeout = o.timeout_ms * 1e-3;
+  return port;
+}
+
+/// Waits until the next control cycle is due, `period` seconds after the last; a cycle
+/// late by more than a period does not race to catch up.
+void awaitCycle(double& t_next, double period) {
+  t_next += period;
+  const double now = epochSeconds();
+  if (t_next < now - period) t_next = now;
+  sleepFor(t_next - now);
+}
+
+/// Shutdown: home (for at most 3 s), then torque off, as `servo home` leaves the arm.
+/// Returns `rc`, or kExitFailure if the torque would not go off.
+int parkAndRelease(ArmNode& arm, dxl::DynamixelServoBus& servos, double period, int rc) {
+  const double t_park = epochSeconds();
+  while (epochSeconds() - t_park < 3.0) {
+    const ArmStatus s = arm.park(epochSeconds());
+    if (s.code == ArmStatusCode::BusError) break;
+    bool there = true;
+    for (int i = 0; i < 3; ++i) there = there && std::abs(s.q_present[i] - s.q_goal[i]) < degToRad(2.0);
+    if (there) break;
+    sleepFor(period);
+  }
+  if (const BusResult r = servos.setTorque(false); !r.ok()) {
+    spdlog::error("switching torque off: {}; cut the servo power", r.detail);
+    return kExitFailure;
+  }
+  spdlog::info("torque off; stopped");
+  return rc;
+}
+
 } // namespace
 
 int runVisionProcess(const VisionOptions& o) {
@@ -128,23 +173,11 @@ int runVisionProcess(const VisionOptions& o) {
 int runArmProcess(const ArmOptions& o) {
   const std::optional<Config> config = loadProcessConfig(o.process);
   if (!config) return kExitUsage;
-  if (o.protocol != 1 && o.protocol != 2) {
-    spdlog::error("--protocol {}: the MX-28 firmware speaks 1 or 2", o.protocol);
-    return kExitUsage;
-  }
   const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
   if (!bus) return kExitFailure;
-  std::unique_ptr<dxl::SerialPort> port;
-  try {
-    port = std::make_unique<dxl::SerialPort>(o.port, o.baud);
-  } catch (const std::exception& e) {
-    spdlog::error("--port {}: {}", o.port, e.what());
-    return kExitFailure;
-  }
-  for (const std::string& w : port->warnings()) spdlog::warn("{}", w);
   dxl::DynamixelBusOptions options;
-  options.mx28_protocol = o.protocol == 2 ? dxl::Protocol::V2 : dxl::Protocol::V1;
-  options.client.extra_timeout = o.timeout_ms * 1e-3;
+  const std::unique_ptr<dxl::SerialPort> port = openServoPort(o, options);
+  if (!port) return kExitFailure;
   std::unique_ptr<dxl::DynamixelServoBus> servos;
   std::unique_ptr<ArmNode> node;
   try {
@@ -186,49 +219,23 @@ int runArmProcess(const ArmOptions& o) {
       spdlog::info("servo bus: answering again");
       failing = false;
     }
-    t_next += period;
-    const double now = epochSeconds();
-    if (t_next < now - period) t_next = now;  // late by more than a cycle: do not race to catch up
-    sleepFor(t_next - now);
+    awaitCycle(t_next, period);
   }
-  // Shutdown: home, then limp, as `servo home` leaves it.
   spdlog::info("arm: stopping; going home ({} cycles, {} plans, {} refused, {} bus errors)", cycles,
                node->plansReceived(), node->rejected(), bus_errors);
-  const double t_park = epochSeconds();
-  while (epochSeconds() - t_park < 3.0) {
-    const ArmStatus s = node->park(epochSeconds());
-    if (s.code == ArmStatusCode::BusError) break;
-    bool there = true;
-    for (int i = 0; i < 3; ++i) there = there && std::abs(s.q_present[i] - s.q_goal[i]) < degToRad(2.0);
-    if (there) break;
-    sleepFor(period);
-  }
-  if (const BusResult r = servos->setTorque(false); !r.ok()) {
-    spdlog::error("switching torque off: {}; cut the servo power", r.detail);
-    return kExitFailure;
-  }
-  spdlog::info("torque off; stopped");
-  return kExitOk;
+  return parkAndRelease(*node, *servos, period, kExitOk);
 }
 
 int runAll(const RunOptions& o) {
   std::optional<Config> config = loadProcessConfig(o.process);
   if (!config) return kExitUsage;
-  if (o.arm.protocol != 1 && o.arm.protocol != 2) {
-    spdlog::error("--protocol {}: the MX-28 firmware speaks 1 or 2", o.arm.protocol);
-    return kExitUsage;
-  }
   // One in-process LCM: the same nodes as the separate processes, no sockets.
   config->lcm.url = "memq://";
   const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
   if (!bus) return kExitFailure;
-  std::unique_ptr<dxl::SerialPort> port;
-  try {
-    port = std::make_unique<dxl::SerialPort>(o.arm.port, o.arm.baud);
-  } catch (const std::exception& e) {
-    spdlog::error("--port {}: {}", o.arm.port, e.what());
-    return kExitFailure;
-  }
+  dxl::DynamixelBusOptions options;
+  const std::unique_ptr<dxl::SerialPort> port = openServoPort(o.arm, options);
+  if (!port) return kExitFailure;
   std::optional<RosbagSource> source;
   try {
     source.emplace(o.bag, config->camera);
@@ -236,9 +243,6 @@ int runAll(const RunOptions& o) {
     spdlog::error("--bag {}: {}", o.bag, e.what());
     return kExitFailure;
   }
-  dxl::DynamixelBusOptions options;
-  options.mx28_protocol = o.arm.protocol == 2 ? dxl::Protocol::V2 : dxl::Protocol::V1;
-  options.client.extra_timeout = o.arm.timeout_ms * 1e-3;
   std::unique_ptr<dxl::DynamixelServoBus> servos;
   std::unique_ptr<VisionNode> vision;
   std::unique_ptr<PlannerNode> planner;
@@ -279,10 +283,7 @@ int runAll(const RunOptions& o) {
     const ArmStatus s = arm->cycle(epochSeconds());
     ++cycles;
     if (s.code == ArmStatusCode::BusError) spdlog::error("servo bus: {}", s.bus.detail);
-    t_next += period;
-    const double now = epochSeconds();
-    if (t_next < now - period) t_next = now;
-    sleepFor(t_next - now);
+    awaitCycle(t_next, period);
   }
   camera.join();
   spinLcm(*bus, 0.0);
@@ -290,20 +291,7 @@ int runAll(const RunOptions& o) {
   const PlannerNode::Stats& p = planner->stats();
   spdlog::info("run: {} frames, {} balls detected; {} frames planned on; {} arm cycles, {} plans taken", v.frames,
                v.balls, p.frames, cycles, arm->plansReceived());
-  const double t_park = epochSeconds();
-  while (epochSeconds() - t_park < 3.0) {
-    const ArmStatus s = arm->park(epochSeconds());
-    bool there = s.code != ArmStatusCode::BusError;
-    for (int i = 0; i < 3; ++i) there = there && std::abs(s.q_present[i] - s.q_goal[i]) < degToRad(2.0);
-    if (there || s.code == ArmStatusCode::BusError) break;
-    sleepFor(period);
-  }
-  if (const BusResult r = servos->setTorque(false); !r.ok()) {
-    spdlog::error("switching torque off: {}; cut the servo power", r.detail);
-    return kExitFailure;
-  }
-  spdlog::info("torque off; stopped");
-  return camera_rc;
+  return parkAndRelease(*arm, *servos, period, camera_rc);
 }
 
 int runReplay(const ReplayOptions& o) {

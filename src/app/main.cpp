@@ -154,11 +154,16 @@ int main(int argc, char** argv) {
   CLI::App* arm_cmd = app.add_subcommand(
       "arm", "the arm controller as its own process: plans in over LCM, the servos driven, arm status out");
   addProcessOptions(arm_cmd, arm_proc.process);
-  arm_cmd->add_option("--port", arm_proc.port, "serial port of the servos, e.g. /dev/ttyUSB0")->required();
-  arm_cmd->add_option("--baud", arm_proc.baud, "bits/s")->capture_default_str();
-  arm_cmd->add_option("--protocol", arm_proc.protocol, "the MX-28s' firmware protocol, 1 or 2")->capture_default_str();
-  arm_cmd->add_option("--timeout-ms", arm_proc.timeout_ms, "ms added to every reply timeout beyond the byte times")
-      ->capture_default_str();
+  const auto addServoPortOptions = [](CLI::App* cmd, gk::app::ArmOptions& o) {
+    cmd->add_option("--port", o.port, "serial port of the servos, e.g. /dev/ttyUSB0")->required();
+    cmd->add_option("--baud", o.baud, "bits/s")->capture_default_str();
+    cmd->add_option("--protocol", o.protocol, "the MX-28s' firmware protocol, 1 or 2")
+        ->check(CLI::IsMember({1, 2}))
+        ->capture_default_str();
+    cmd->add_option("--timeout-ms", o.timeout_ms, "ms added to every reply timeout beyond the byte times")
+        ->capture_default_str();
+  };
+  addServoPortOptions(arm_cmd, arm_proc);
 
   gk::app::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand(
@@ -167,11 +172,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seconds", run.process.seconds, "stop after this long (default: until Ctrl-C or the end of --bag)");
   run_cmd->add_option("--bag", run.bag, "RealSense .bag recording the frames come from")->required();
   run_cmd->add_flag("--hold", run.hold, "keep controlling the arm after the recording ends (until Ctrl-C)");
-  run_cmd->add_option("--port", run.arm.port, "serial port of the servos, e.g. /dev/ttyUSB0")->required();
-  run_cmd->add_option("--baud", run.arm.baud, "bits/s")->capture_default_str();
-  run_cmd->add_option("--protocol", run.arm.protocol, "the MX-28s' firmware protocol, 1 or 2")->capture_default_str();
-  run_cmd->add_option("--timeout-ms", run.arm.timeout_ms, "ms added to every reply timeout beyond the byte times")
-      ->capture_default_str();
+  addServoPortOptions(run_cmd, run.arm);
 
   gk::app::ReplayOptions replay;
   CLI::App* replay_cmd = app.add_subcommand(

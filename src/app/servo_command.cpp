@@ -390,7 +390,7 @@ int home(const ServoOptions& o) {
     return kExitUsage;
   }
   const ArmConfig& a = config.arm;
-  const JointAngles home_q{degToRad(a.home.shoulder_deg), degToRad(a.home.elbow_deg), degToRad(a.home.wrist_deg)};
+  const JointAngles home_q = homeAngles(a);
   if (!JointLimits::from(a).contains(home_q)) {
     spdlog::error("arm.home {} is beyond the joint limits", degText(home_q));
     return kExitUsage;

@@ -8,6 +8,10 @@
 #include <stdexcept>
 
 namespace gk {
+
+JointAngles homeAngles(const ArmConfig& arm) {
+  return {degToRad(arm.home.shoulder_deg), degToRad(arm.home.elbow_deg), degToRad(arm.home.wrist_deg)};
+}
 namespace {
 
 bool allFinite(const JointAngles& q) {

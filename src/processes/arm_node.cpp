@@ -48,9 +48,7 @@ ArmStatus ArmNode::cycle(double t) {
 
 ArmStatus ArmNode::park(double t) {
   t_now_ = t;
-  const HomePose& h = config_.arm.home;
-  const ArmStatus status =
-      controller_.moveJoints(JointAngles{degToRad(h.shoulder_deg), degToRad(h.elbow_deg), degToRad(h.wrist_deg)});
+  const ArmStatus status = controller_.moveJoints(homeAngles(config_.arm));
   publish(status, t);
   return status;
 }

@@ -46,8 +46,7 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
   SimServoBus bus(config.arm);
   ArmController controller(config.arm, bus);
   if (const std::optional<JointAngles> ready = controller.readyAngles()) bus.reset(*ready);
-  const HomePose& h = config.arm.home;
-  const JointAngles q_home{degToRad(h.shoulder_deg), degToRad(h.elbow_deg), degToRad(h.wrist_deg)};
+  const JointAngles q_home = homeAngles(config.arm);
   const double period = 1.0 / config.arm.control_rate;
 
   std::optional<double> t_control;    // seconds (log clock), the next controller cycle

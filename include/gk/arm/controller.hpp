@@ -58,6 +58,9 @@ struct TargetSolution {
 /// so that it times exactly the motion the controller will command.
 TargetSolution solvePaddleTarget(const ArmConfig& config, const JointAngles& present, const Pose2& paddle_target);
 
+/// arm.home in radians: where the arm parks on shutdown and when plans stop.
+JointAngles homeAngles(const ArmConfig& arm);
+
 class ArmController {
 public:
   /// Throws std::invalid_argument on an inconsistent configuration (e.g. min > max limit).
