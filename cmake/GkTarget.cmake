@@ -32,17 +32,25 @@ function(gk_module)
   add_library(gk::${M_NAME} ALIAS ${t})
 endfunction()
 
-# gk_test(NAME <name> SOURCES ... DEPS ...): one GoogleTest binary, registered with ctest.
+# gk_test(NAME <name> SOURCES ... DEPS ... [REALTIME <gtest filter>]): one GoogleTest
+# binary, registered with ctest. The tests REALTIME matches run on the wall clock and carry
+# the CTest label `realtime` (`ctest -L realtime` runs them, `-LE realtime` leaves them out).
 function(gk_test)
   if(NOT GK_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;REALTIME" "SOURCES;DEPS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE
     GK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gk_warnings(${T_NAME})
   # A hang is a failure, not a stuck CI run.
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(T_REALTIME)
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_REALTIME}" PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_REALTIME}"
+                         PROPERTIES TIMEOUT 300 LABELS realtime)
+  else()
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()

@@ -16,12 +16,12 @@ if(GK_BUILD_TESTS)
   set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
   # `goalkeeper servo` against `goalkeeper servo emulate` on a pty.
   add_test(NAME servo_cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/servo_cli_test.sh $<TARGET_FILE:goalkeeper>)
-  set_tests_properties(servo_cli_end_to_end PROPERTIES TIMEOUT 300)
+  set_tests_properties(servo_cli_end_to_end PROPERTIES TIMEOUT 300 LABELS realtime)
   # `goalkeeper run` on the shared recording and the process commands' errors.
   add_test(NAME processes_cli_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/processes_cli_test.sh $<TARGET_FILE:goalkeeper>
                    ${PROJECT_SOURCE_DIR}/../shared)
-  set_tests_properties(processes_cli_end_to_end PROPERTIES TIMEOUT 300)
+  set_tests_properties(processes_cli_end_to_end PROPERTIES TIMEOUT 300 LABELS realtime)
 
   # `bench vision` runs and writes the JSON it promises (timings are not checked: they
   # depend on the machine). The reference's keys are there only where it was built.

@@ -13,7 +13,7 @@ gk_test(NAME dynamixel_test
         SOURCES dynamixel/test/protocol_test.cpp dynamixel/test/control_table_test.cpp
                 dynamixel/test/emulator_test.cpp dynamixel/test/servo_bus_test.cpp
                 dynamixel/test/pty_test.cpp
-        DEPS gk::dynamixel)
+        DEPS gk::dynamixel REALTIME "PtyEmulator.*")
 
 # The parser's fuzz target. dynamixel_fuzz_replay runs it on random inputs in every
 # build (a short run in CI, no clang needed); the `fuzz` preset builds it with

@@ -20,5 +20,5 @@ if(GK_BUILD_TESTS)
   add_test(NAME processes_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/processes_test.sh $<TARGET_FILE:goalkeeper>
                    $<TARGET_FILE:lcm_inject> ${gk_mp_args})
-  set_tests_properties(processes_end_to_end PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+  set_tests_properties(processes_end_to_end PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS realtime)
 endif()

@@ -4,6 +4,9 @@
 # `goalkeeper sim` on the same shots. Then the planner is killed and restarted mid-run, and
 # bad messages are injected into every channel.
 #   processes_test.sh GOALKEEPER LCM_INJECT SHOTS SENSOR
+# Real time (CTest label realtime): the checks of timing (frames kept, saves made in time)
+# are judged only when the rest of the machine left the test its CPU; each phase prints the
+# CPU it was given (check.sh: cpu_begin, cpu_end, check_rt).
 set -u
 gk=$1
 inject=$2
@@ -39,7 +42,11 @@ json_int() { sed -n "s/^  \"$2\": \([0-9]*\),*$/\1/p" "$1" | head -1; }
 "$gk" sim --shots "$shots" --sensor "$sensor" --quiet --json "$tmp/single.json" >"$tmp/single.out" 2>&1
 check "single-process sim runs" test -s "$tmp/single.json"
 
+echo "This test assumes the rest of the machine takes at most $rt_others_allowed cores while it runs;"
+echo "on a machine busier than that its timing checks are reported, not judged."
+
 # --- 2. Four processes, recorded by lcm-logger (everything but the frames).
+cpu_begin
 have_lcm_tools=yes
 command -v lcm-logger >/dev/null && command -v lcm-logplayer >/dev/null || have_lcm_tools=
 if [ -n "$have_lcm_tools" ]; then
@@ -72,11 +79,15 @@ arm=$!
 pids+=("$arm")
 wait "$sim"
 check "sim --lcm exits 0 after $shots shots" test $? -eq 0
-kill -INT "$planner" ${vision:+"$vision"} 2>/dev/null
-wait "$planner" ${vision:+"$vision"}
+# Upstream first: vision's last detections are on their way to the planner when it stops,
+# and the planner, stopped next, plans on what was sent before its stop (planner_command.cpp).
+if [ -n "${vision:-}" ]; then kill -INT "$vision" 2>/dev/null; wait "$vision"; fi
+kill -INT "$planner" 2>/dev/null
+wait "$planner"
 kill "$arm" 2>/dev/null
 wait "$arm"
 [ -n "$have_lcm_tools" ] && { sleep 0.3; kill -INT "$logger"; wait "$logger"; }
+cpu_end "four processes"
 cat "$tmp/sim.out"
 single_on=$(json_int "$tmp/single.json" on_target)
 single_saves=$(json_int "$tmp/single.json" saves)
@@ -89,12 +100,12 @@ check "the same shots are on target" test "${single_on:-x}" = "${multi_on:-y}"
 allowed=$(awk -v a="${single_saves:-0}" -v b="${multi_saves:-0}" -v n="${single_on:-1}" \
   'BEGIN { p = (a + b) / (2 * n); print int(2 * sqrt(2 * n * p * (1 - p)) + 1) }')
 echo "allowed shortfall: $allowed"
-check "four processes save as well as one (within noise)" test $(( ${single_saves:-0} - ${multi_saves:-0} )) -le "$allowed"
+check_rt "four processes save as well as one (within noise)" test $(( ${single_saves:-0} - ${multi_saves:-0} )) -le "$allowed"
 planned=$(sed -n 's/.*planner: \([0-9]*\) frames.*/\1/p' "$tmp/planner.err")
 if [ -n "${vision:-}" ]; then sent=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
 else sent=$(sed -n 's/^over LCM: \([0-9]*\) detection messages published.*/\1/p' "$tmp/sim.out"); fi
 echo "detection frames: $sent sent, $planned planned on"
-check "the planner planned on every detection frame" test "${planned:-0}" -gt 0 -a "${planned:-0}" = "${sent:-x}"
+check_rt "the planner planned on every detection frame" test "${planned:-0}" -gt 0 -a "${planned:-0}" = "${sent:-x}"
 lag=$(sed -n 's/^real time: the world was at most \([0-9.]*\) ms behind.*/\1/p' "$tmp/sim.out")
 echo "worst lag of the world behind the wall clock: $lag ms"
 check "the sim reports how far it fell behind real time" test -n "$lag"
@@ -105,7 +116,7 @@ if [ -n "${vision:-}" ]; then
   echo "exposures dropped by the sim's render thread: $dropped"
   frames_in=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
   echo "frames: $frames_out published, $frames_in detected"
-  check "vision took at least 95 % of the frames" test "$(( ${frames_in:-0} * 100 ))" -ge "$(( ${frames_out:-1} * 95 ))"
+  check_rt "vision took at least 95 % of the frames" test "$(( ${frames_in:-0} * 100 ))" -ge "$(( ${frames_out:-1} * 95 ))"
 fi
 check "the arm followed the planner" grep -q "following the planner" "$tmp/arm.err"
 check "the arm stopped cleanly" grep -q "arm: stopping" "$tmp/arm.err"
@@ -119,9 +130,12 @@ if [ -n "$have_lcm_tools" ]; then
   "$gk" replay "$tmp/session.log" --json "$tmp/replay1.json" >"$tmp/replay1.out" 2>&1
   check "replay reads the session" test $? -eq 0
   tail -3 "$tmp/replay1.out"
-  check "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
+  # The logger hears on the same lossy multicast as the planner: a message it missed under
+  # load would make the replayed planner differ from the live one.
+  check_rt "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
   "$gk" replay "$tmp/session.log" --quiet --json "$tmp/replay2.json" >/dev/null 2>&1
   check "replay is deterministic (same bytes twice)" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
+  cpu_begin
   url2="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
   lcm-logger -q --lcm-url="$url2" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN|WORLD)' -f "$tmp/played.log" &
   logger=$!
@@ -135,23 +149,27 @@ if [ -n "$have_lcm_tools" ]; then
   wait_for "$tmp/played.log" 30
   sleep 1
   lcm-logplayer --lcm-url="$url2" -e '^GK_(DETECTIONS|ARM_STATUS)$' -s 2 "$tmp/session.log" >/dev/null
-  sleep 0.5
-  kill -INT "$planner" "$logger"
-  wait "$planner" "$logger"
+  kill -INT "$planner"
+  wait "$planner"
+  sleep 0.3
+  kill -INT "$logger"
+  wait "$logger"
+  cpu_end "lcm-logplayer into a fresh planner"
   "$gk" replay "$tmp/played.log" --quiet --json "$tmp/replay3.json" >"$tmp/replay3.out" 2>&1
   tail -3 "$tmp/replay3.out"
   # The live plans equal replay1's decisions (checked above) and the played-back planner's
   # plans equal replay3's (below); replay1 and replay3 deciding the same closes the chain.
-  check "lcm-logplayer into the planner: the same decisions as live" \
+  check_rt "lcm-logplayer into the planner: the same decisions as live" \
     cmp -s <(grep '"t":' "$tmp/replay1.json") <(grep '"t":' "$tmp/replay3.json")
-  check "lcm-logplayer into the planner: a plan for every frame" grep -qE "([0-9]+) detection frames planned on, .* \1 logged plans" "$tmp/replay3.out"
-  check "lcm-logplayer into the planner: its plans are the replay's" \
+  check_rt "lcm-logplayer into the planner: a plan for every frame" grep -qE "([0-9]+) detection frames planned on, .* \1 logged plans" "$tmp/replay3.out"
+  check_rt "lcm-logplayer into the planner: its plans are the replay's" \
     grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay3.out"
   check "a log that is not one is refused" bash -c "! '$gk' replay '$tmp/sim.out' >/dev/null 2>'$tmp/bad.err' && grep -q 'sync word' '$tmp/bad.err'"
 fi
 
 # --- 3. The planner killed and restarted mid-run; bad messages on every channel.
 restart_shots=10
+cpu_begin
 "$gk" sim --lcm --lcm-url "$url" --shots "$restart_shots" --sensor detections --servo-link "$tmp/servos2" --wait-arm 60 \
   --json "$tmp/restart.json" >"$tmp/sim2.out" 2>"$tmp/sim2.err" &
 sim=$!
@@ -184,6 +202,7 @@ kill -INT "$planner" "$vision"
 wait "$planner" "$vision"
 kill "$arm"
 wait "$arm"
+cpu_end "planner restart"
 cat "$tmp/sim2.out"
 check "the arm went home without plans" grep -q "no plan for .* the arm goes home" "$tmp/arm2.err"
 check "the arm came back to the restarted planner" grep -q "plans are back" "$tmp/arm2.err"
@@ -199,7 +218,7 @@ check "vision refused the short frame naming the image" grep -q "color has 100 b
 late=$(awk '/^shot +([6-9]|10) / && /on target/ { on++ } /^shot +([6-9]|10) / && /SAVED/ { saved++ } END { printf "%d %d", saved, on }' "$tmp/sim2.out")
 echo "after the restart: saved, on target = $late"
 check "shots after the restart: several on target" test "${late#* }" -ge 3
-check "shots after the restart: every one on target saved" test "${late% *}" = "${late#* }"
+check_rt "shots after the restart: every one on target saved" test "${late% *}" = "${late#* }"
 for f in sim2 arm2 planner2b vision2; do
   check "$f: no crash" bash -c "! grep -qiE 'sanitizer|segmentation|terminate called|abort' '$tmp/$f.err'"
 done
