@@ -242,6 +242,7 @@ arm:
 
 # simulator
 sim:
+  preset: ideal  # ideal, realistic or hard: a world's settings beneath this file and --set (docs/physics.md)
   sensor: detections  # detections (camera model) or rgbd (rendered frames + detector)
   servo_bus: emulated  # emulated (driver packets into emulated servos) or direct (servo model, no packets)
   seed: 1  # seed of every random draw
@@ -278,6 +279,7 @@ sim:
   # detection-level camera model
   camera_model:
     miss_probability: 0.02  # probability a visible ball is missed
+    miss_correlation: 0.0  # lag-1 correlation of a ball's misses (bursts)
     depth_noise_scale: 5.0  # range noise = this * depth RMS / sqrt(depth pixels on the ball)
     min_depth_pixels: 25.0  # depth pixels a ball must cover to be detected
     lateral_noise_px: 0.5  # pixels, centre noise across the image
@@ -310,6 +312,24 @@ sim:
     sun_patches: 0  # sunlit felt patches (depth holes); 0 = off
     sun_radius: 0.25  # m, radius of a sunlit patch
     sun_brightness: 3.0  # colour gain of sunlit felt
+
+  # camera pipeline timing: latency jitter, stalls, lost frames, timestamp errors
+  timing:
+    latency_jitter: 0.0  # s, std dev of a frame's latency around camera.latency
+    stall_probability: 0.0  # per frame, probability the pipeline stalls
+    stall_duration: 0.1  # s, mean length of a stall
+    drop_probability: 0.0  # per frame, probability a burst of lost frames starts
+    drop_burst_frames: 1.0  # frames, mean length of a burst of lost frames
+    timestamp_bias: 0.0  # s, error of every frame's timestamp (planner unaware)
+    timestamp_jitter: 0.0  # s, std dev of a frame's timestamp error
+
+  # the simulated robot against the planner's model: servos, supply, camera pose
+  model_error:
+    servo_speed: 0.0  # fraction, spread of each servo's true no-load speed
+    servo_acceleration: 0.0  # fraction, spread of each servo's true acceleration
+    supply_voltage: 12.0  # V at the servos (datasheets at 12 V)
+    camera_position: 0.0  # m, std dev of the true camera position per axis
+    camera_angle_deg: 0.0  # degrees, std dev of the true camera angles
 
 # transport between the vision, planner and arm processes
 lcm:

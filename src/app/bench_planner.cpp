@@ -20,7 +20,10 @@
 namespace gk::app {
 namespace {
 
-constexpr std::array<PlannerKind, 3> kKinds{PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle};
+// The oracle is the physical limit; none, an arm that never moves, the floor (balls that
+// hit it standing at the ready pose).
+constexpr std::array<PlannerKind, 4> kKinds{PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle,
+                                            PlannerKind::None};
 constexpr std::array<int, 3> kHorizonsMs{300, 200, 100};
 
 struct ErrorStats {
@@ -44,7 +47,12 @@ ErrorStats stats(std::vector<double> e_m) {
   return s;
 }
 
-std::string pct(const BandScore& b) { return b.on_target > 0 ? fmt::format("{:.1f}", 100.0 * b.saveRate()) : "-"; }
+/// The save rate with its 95 % interval, e.g. "93.1 [91.2-94.6]".
+std::string pctInterval(const BandScore& b) {
+  if (b.on_target == 0) return "-";
+  const auto [lo, hi] = b.saveRateInterval95();
+  return fmt::format("{:.1f} [{:.1f}-{:.1f}]", 100.0 * b.saveRate(), 100.0 * lo, 100.0 * hi);
+}
 
 std::string gap(const BandScore& b, const BandScore& oracle) {
   if (b.on_target == 0 || oracle.on_target == 0) return "-";
@@ -54,7 +62,9 @@ std::string gap(const BandScore& b, const BandScore& oracle) {
 } // namespace
 
 int runBenchPlanner(const BenchPlannerOptions& options) {
-  const std::optional<Config> loaded = loadCommandConfig(options.config, seedOverride(options.seed));
+  std::vector<std::string> overrides = seedOverride(options.seed);
+  if (!options.preset.empty()) overrides.push_back("sim.preset=" + options.preset);
+  const std::optional<Config> loaded = loadCommandConfig(options.config, overrides);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
   if (options.shots < 1) {
@@ -62,8 +72,9 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     return kExitUsage;
   }
   const int n = options.shots;
-  std::array<Scoreboard, 3> boards;
-  std::array<double, 3> seconds{};
+  std::array<Scoreboard, kKinds.size()> boards;
+  std::array<double, kKinds.size()> seconds{};
+  std::array<double, kKinds.size()> simulated{};  // seconds of simulated time
   std::vector<PredictionTrace> traces;
   try {
     for (std::size_t k = 0; k < kKinds.size(); ++k) {
@@ -71,7 +82,10 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
       c.planner.kind = kKinds[k];
       const MatchRunner runner(c);
       const auto t0 = std::chrono::steady_clock::now();
-      for (const ShotResult& r : parallelMap(n, options.jobs, [&](int i) { return runner.runShot(i); })) boards[k].add(r);
+      for (const ShotResult& r : parallelMap(n, options.jobs, [&](int i) { return runner.runShot(i); })) {
+        boards[k].add(r);
+        simulated[k] += r.stats.duration;
+      }
       seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     const MatchRunner runner(config);
@@ -102,20 +116,32 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
   }
 
   const Scoreboard& oracle = boards[2];
-  std::string out = fmt::format("bench planner: {} shots, seed {}, {} camera, sensor {}\n\n", n, config.sim.seed,
-                                config.camera.name, choiceName(kSensorKindChoices, config.sim.sensor));
-  out += "save rate, % of balls on target   seed  kalman  oracle   kalman-oracle  seed-oracle (points)\n";
+  std::string out = fmt::format("bench planner: {} shots, seed {}, preset {}, {} camera, sensor {}\n\n", n,
+                                config.sim.seed, choiceName(kSimPresetChoices, config.sim.preset), config.camera.name,
+                                choiceName(kSensorKindChoices, config.sim.sensor));
+  out += "save rate, % of balls on target [95 % interval]\n";
+  out += fmt::format("{:<25} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", "speed band", "seed", "kalman", "oracle",
+                     "none", "kalman-oracle", "seed-oracle");
   for (std::size_t b = 0; b <= oracle.bands().size(); ++b) {
     const bool all = b == oracle.bands().size();
     const auto band = [&](const Scoreboard& s) -> const BandScore& { return all ? s.total() : s.bands()[b]; };
+    if (band(oracle).balls == 0) continue;
     const std::string name =
         all ? "all" : fmt::format("{:.1f}-{:.1f} m/s", band(oracle).min_speed, band(oracle).max_speed);
-    out += fmt::format("{:<14} ({:>4} on target)       {:>6} {:>7} {:>7}   {:>13}  {:>11}\n", name,
-                       band(oracle).on_target, pct(band(boards[0])), pct(band(boards[1])), pct(band(oracle)),
-                       gap(band(boards[1]), band(oracle)), gap(band(boards[0]), band(oracle)));
+    out += fmt::format("{:<10} ({:>4} on target) {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", name,
+                       band(oracle).on_target, pctInterval(band(boards[0])), pctInterval(band(boards[1])),
+                       pctInterval(band(oracle)), pctInterval(band(boards[3])), gap(band(boards[1]), band(oracle)),
+                       gap(band(boards[0]), band(oracle)));
   }
-  out += fmt::format("wall time, s                            {:>6.1f} {:>7.1f} {:>7.1f}\n\n", seconds[0], seconds[1],
-                     seconds[2]);
+  out += fmt::format("{:<25} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f}\n", "wall time, s", seconds[0], seconds[1],
+                     seconds[2], seconds[3]);
+  // Simulated time over the CPU time it took (wall time x threads): how much faster than
+  // real time one core runs the match.
+  const auto speed = [&](std::size_t k) {
+    return seconds[k] > 0.0 ? fmt::format("{:.0f}x", simulated[k] / (seconds[k] * std::max(1, options.jobs))) : "-";
+  };
+  out += fmt::format("{:<25} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", speed(0), speed(1), speed(2),
+                     speed(3));
   out += "goal-line crossing error, mm (balls that reached the line, both predicting)\n";
   out += "before crossing   balls   seed rms  median    kalman rms  median   kalman/seed (rms)\n";
   std::array<ErrorStats, 3> es;
@@ -131,13 +157,17 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
 
   if (!options.json_path.empty()) {
     std::string j = "{\n";
-    j += fmt::format("  \"shots\": {},\n  \"seed\": {},\n  \"sensor\": \"{}\",\n", n, config.sim.seed,
+    j += fmt::format("  \"shots\": {},\n  \"seed\": {},\n  \"preset\": \"{}\",\n  \"sensor\": \"{}\",\n", n,
+                     config.sim.seed, choiceName(kSimPresetChoices, config.sim.preset),
                      choiceName(kSensorKindChoices, config.sim.sensor));
     j += "  \"planners\": {\n";
     for (std::size_t k = 0; k < kKinds.size(); ++k) {
       const Scoreboard& s = boards[k];
-      j += fmt::format("    \"{}\": {{\"save_rate\": {:.6f}, \"on_target\": {}, \"saves\": {}, \"wall_time_s\": {:.3f}, \"bands\": [",
-                       choiceName(kPlannerKindChoices, kKinds[k]), s.saveRate(), s.onTarget(), s.saves(), seconds[k]);
+      const auto [lo, hi] = s.total().saveRateInterval95();
+      j += fmt::format("    \"{}\": {{\"save_rate\": {:.6f}, \"save_rate_ci95\": [{:.6f}, {:.6f}], \"on_target\": {}, "
+                       "\"saves\": {}, \"wall_time_s\": {:.3f}, \"simulated_s\": {:.3f}, \"bands\": [",
+                       choiceName(kPlannerKindChoices, kKinds[k]), s.saveRate(), lo, hi, s.onTarget(), s.saves(),
+                       seconds[k], simulated[k]);
       for (std::size_t b = 0; b < s.bands().size(); ++b) j += (b ? ", " : "") + Scoreboard::bandJson(s.bands()[b]);
       j += "]";
       if (kKinds[k] != PlannerKind::Oracle) {

@@ -60,9 +60,10 @@ struct BenchPlannerOptions {
   int seed = -1;                   ///< -1: the configuration's sim.seed.
   int jobs = 1;
   std::string json_path;
+  std::string preset;              ///< sim.preset for the run; empty: the configuration's.
 };
 
-/// `goalkeeper bench planner`: seed, kalman and oracle on the same shots; prediction error.
+/// `goalkeeper bench planner`: seed, kalman, oracle and none on the same shots; prediction error.
 int runBenchPlanner(const BenchPlannerOptions& options);
 
 struct EvalPredictionOptions {

@@ -442,9 +442,10 @@ int runSimLcm(const SimOptions& options, const Config& c) {
     }
     std::fputs(matchSummary(board, config).c_str(), stdout);
     const SimServer::Stats& s = server->stats();
-    std::fputs(fmt::format("over LCM: {} {} published ({} exposures dropped: render thread busy), {} arm status "
-                           "messages heard, {} refused\n",
-                           s.frames, frames ? "frames" : "detection messages", s.frames_dropped, s.arm_status, s.rejected)
+    std::fputs(fmt::format("over LCM: {} {} published ({} exposures dropped: render thread busy; {} lost by the "
+                           "simulated camera pipeline, sim.timing), {} arm status messages heard, {} refused\n",
+                           s.frames, frames ? "frames" : "detection messages", s.frames_dropped, s.frames_lost,
+                           s.arm_status, s.rejected)
                    .c_str(),
                stdout);
     const double late = s.steps > 0 ? 100.0 * static_cast<double>(s.late_steps) / static_cast<double>(s.steps) : 0.0;

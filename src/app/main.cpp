@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   bench_planner_cmd->add_option("--jobs", bench_planner.jobs, "worker threads; results do not depend on it")
       ->capture_default_str();
   bench_planner_cmd->add_option("--json", bench_planner.json_path, "also write the results as JSON to this file");
+  bench_planner_cmd->add_option("--preset", bench_planner.preset, "the world: ideal, realistic or hard (sim.preset)")
+      ->check(CLI::IsMember({"ideal", "realistic", "hard"}));
 
   gk::app::EvalPredictionOptions eval;
   CLI::App* eval_cmd = app.add_subcommand(

@@ -116,6 +116,10 @@ int runSim(const SimOptions& options) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::fputs(matchSummary(board, config).c_str(), stdout);
+  long lost = 0;
+  for (const auto& r : results) lost += r->stats.frames_lost;
+  if (lost > 0)
+    std::fputs(fmt::format("camera pipeline: {} exposures lost in bursts (sim.timing)\n", lost).c_str(), stdout);
   if (options.realtime) {
     int dropped = 0;
     double slowest = 0.0;

@@ -68,6 +68,15 @@ ServoMotion::ServoMotion(const ServoModelData& model, const JointConfig& joint) 
   reset(0.0);
 }
 
+void ServoMotion::scalePlant(double speed_scale, double acceleration_scale) {
+  if (!(speed_scale > 0.0) || !(acceleration_scale > 0.0))
+    throw std::invalid_argument("ServoMotion::scalePlant: joint id " + std::to_string(joint_.id) + ": speed scale " +
+                                std::to_string(speed_scale) + " and acceleration scale " +
+                                std::to_string(acceleration_scale) + " must be > 0");
+  model_.no_load_speed *= speed_scale;
+  joint_.max_acceleration *= acceleration_scale;
+}
+
 void ServoMotion::reset(double q) {
   q_ = std::clamp(q, degToRad(joint_.min_deg), degToRad(joint_.max_deg));
   w_ = 0.0;

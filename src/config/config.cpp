@@ -7,6 +7,7 @@
 /// trees and go through the same Loader, so a file and the command line are
 /// checked by one piece of code.
 #include "gk/config/config.hpp"
+#include "gk/sim/presets.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -922,10 +923,18 @@ std::string locate(const Violation& v, const Locations& locations) {
   return message;
 }
 
-Config load(const std::optional<std::string>& yaml, const std::string& source_name,
-            const std::vector<std::string>& overrides) {
+/// The layers in order: built-in defaults, the preset's settings (sim.preset), the file,
+/// the overrides. `relations`: check the keys against each other at the end.
+Config loadLayers(const std::optional<std::string>& yaml, const std::string& source_name,
+                  const std::vector<std::string>& overrides, SimPreset preset, bool relations) {
   Config config;
   Locations locations;
+  for (const std::string_view setting : presetSettings(preset)) {
+    // The preset's own settings are in range by construction (a test loads each preset).
+    Locations ignored;
+    applyOverride(std::string(setting), config, ignored);
+  }
+  config.sim.preset = preset;
   if (yaml) {
     const Source source{source_name, true};
     std::vector<YAML::Node> documents;
@@ -945,12 +954,21 @@ Config load(const std::optional<std::string>& yaml, const std::string& source_na
   for (const auto& assignment : overrides) {
     applyOverride(assignment, config, locations);
   }
+  if (!relations) return config;
   try {
     checkRelations(config);
   } catch (const Violation& v) {
     throw ConfigError(locate(v, locations));
   }
   return config;
+}
+
+Config load(const std::optional<std::string>& yaml, const std::string& source_name,
+            const std::vector<std::string>& overrides) {
+  // sim.preset is a layer beneath the file and the overrides, so that what they say wins
+  // over it: a first reading finds which preset they ask for.
+  const SimPreset preset = loadLayers(yaml, source_name, overrides, SimPreset::Ideal, false).sim.preset;
+  return loadLayers(yaml, source_name, overrides, preset, true);
 }
 
 // ---------------------------------------------------------------------------

@@ -21,6 +21,7 @@
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/sim/shots.hpp"
 #include "gk/sim/sim_servo_bus.hpp"
+#include "gk/sim/timing.hpp"
 #include "gk/sim/world.hpp"
 
 namespace gk {
@@ -39,6 +40,9 @@ struct Camera {
   /// Renders on a thread of its own, so that the world's 1 ms steps keep time.
   std::unique_ptr<CaptureWorker<RgbdFrame>> worker;
   std::unique_ptr<DetectionCamera> model;
+  std::optional<FramePipeline> pipeline; ///< Latency, stalls, lost frames, timestamp errors (sim.timing).
+  /// The pipeline's verdict on each frame its render thread is working on, by frame number.
+  std::map<std::int64_t, FrameDelivery> pending;
 };
 
 } // namespace
@@ -65,6 +69,8 @@ SimServer::SimServer(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
                                   std::to_string(kServoBaud) + " bps");
     s.setValue("baud_rate", *reg);
     s.reset(q_ready[i]);
+    const auto k = static_cast<std::size_t>(i);
+    s.scalePlant(runner_.plant().speed_scale[k], runner_.plant().acceleration_scale[k]);
   }
   // The servos move on the world's clock, not the wall clock: a world that falls behind
   // (a busy machine) must not give the arm extra time. The pty still times the packets.
@@ -127,8 +133,11 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     cam.rng = shotRng(c.sim.seed, index, ShotStream::FirstCamera, k);
     cam.period = 1.0 / cam.config->rate;
     cam.t_next = -lead + cam.rng.uniform(0.0, cam.period);
-    if (c.sim.sensor == SensorKind::Rgbd) cam.renderer = std::make_unique<D435Renderer>(*cam.config, c.sim);
-    else cam.model = std::make_unique<DetectionCamera>(*cam.config, c.vision, c.sim.camera_model, cam.rng);
+    cam.pipeline.emplace(c.sim.timing, cam.config->latency, shotRng(c.sim.seed, index, ShotStream::FirstPipeline, k));
+    // Seen from where the camera truly is (sim.model_error); reported in its configured pose.
+    const CameraConfig& truth = runner_.plant().cameras[k];
+    if (c.sim.sensor == SensorKind::Rgbd) cam.renderer = std::make_unique<D435Renderer>(truth, c.sim);
+    else cam.model = std::make_unique<DetectionCamera>(*cam.config, c.vision, c.sim.camera_model, cam.rng, &truth);
     cameras.push_back(std::move(cam));
   }
   // What is on its way out, by delivery time (shot clock), camera and frame number.
@@ -172,13 +181,17 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     world.step(dt);
     t = t_next;
     spin();
-    // Rendered frames leave at mid-exposure + latency, or when their thread is done with them.
+    // Rendered frames leave when the pipeline delivers them (sim.timing), or when their
+    // thread is done with them, whichever is later.
     for (std::size_t k = 0; k < cameras.size(); ++k) {
       if (!cameras[k].worker) continue;
       for (CaptureWorker<RgbdFrame>::Done& d : cameras[k].worker->collect()) {
-        const double t_deliver = std::max(d.frame.t_exposure - t0_epoch + cameras[k].config->latency, d.t_done);
         const std::int64_t n = d.frame.frame_number;
-        in_flight.emplace(std::tuple{t_deliver, k, n}, std::move(d.frame));
+        const auto it = cameras[k].pending.find(n);
+        const FrameDelivery delivery = it->second;
+        cameras[k].pending.erase(it);
+        d.frame.t_exposure += delivery.timestamp_error;
+        in_flight.emplace(std::tuple{std::max(delivery.t_deliver, d.t_done), k, n}, std::move(d.frame));
       }
     }
     while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
@@ -204,15 +217,23 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
       if (t + 1e-9 < cam.t_next) continue;
       cam.t_next += cam.period;
       const std::int64_t n = cam.frame_number++;
+      const FrameDelivery delivery = cam.pipeline->next(t);
+      if (delivery.lost) {
+        ++stats_.frames_lost;
+        continue;
+      }
       if (cam.worker) {
         if (!cam.worker->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t0_epoch + t, n))
           ++stats_.frames_dropped;
+        else
+          cam.pending.emplace(n, delivery);
         continue;
       }
       const Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
-      const auto key = std::tuple{t + cam.config->latency, k, n};
+      const auto key = std::tuple{delivery.t_deliver, k, n};
       {
         DetectionFrame frame = cam.model->capture(scene, t0_epoch + t, n);
+        frame.t_exposure += delivery.timestamp_error;
         result.stats.detections += static_cast<int>(frame.balls.size());
         in_flight.emplace(key, std::move(frame));
       }

@@ -64,18 +64,19 @@ bool onFelt(BallFate f) { return f == BallFate::Rolling || f == BallFate::Stoppe
 } // namespace
 
 DetectionCamera::DetectionCamera(const CameraConfig& camera, const VisionConfig& vision,
-                                 const CameraModelConfig& model, Rng rng)
-    : camera_(camera), vision_(vision), model_(model), X_WC_(camera.X_WC()), X_CW_(X_WC_.inverse()),
-      X_color_W_(camera.X_W_color().inverse()), rng_(rng) {}
+                                 const CameraModelConfig& model, Rng rng, const CameraConfig* true_camera)
+    : camera_(camera), true_camera_(true_camera ? *true_camera : camera), vision_(vision), model_(model),
+      X_WC_(camera.X_WC()), X_WC_true_(true_camera_.X_WC()), X_CW_true_(X_WC_true_.inverse()),
+      X_color_W_true_(true_camera_.X_W_color().inverse()), rng_(rng) {}
 
 double DetectionCamera::visibleFraction(const Scene& scene, std::size_t index) const {
   const std::vector<BallState>& balls = *scene.balls;
   const double R = scene.ball_radius;
   const Vec3 c_W(balls[index].p.x(), balls[index].p.y(), R);
-  const Vec3 c_C = X_CW_ * c_W;
-  if (c_C.z() < camera_.min_range || c_C.z() > camera_.max_range) return 0.0;
-  if (!camera_.color.inImage(camera_.color.project(X_color_W_ * c_W))) return 0.0;
-  const Vec3 o_W = X_WC_.translation();
+  const Vec3 c_C = X_CW_true_ * c_W;
+  if (c_C.z() < true_camera_.min_range || c_C.z() > true_camera_.max_range) return 0.0;
+  if (!true_camera_.color.inImage(true_camera_.color.project(X_color_W_true_ * c_W))) return 0.0;
+  const Vec3 o_W = X_WC_true_.translation();
   const Vec3 view = (c_W - o_W).normalized();
   // The silhouette disk: perpendicular to the line of sight through the centre.
   const Vec3 e1 = view.cross(Vec3::UnitZ()).normalized();
@@ -111,12 +112,20 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     const double visible = visibleFraction(scene, i);
     if (visible <= 0.0 || 1.0 - visible > model_.occlusion_fraction) continue;
     // Draw the miss after the visibility test so that hidden balls consume no random numbers.
-    const Vec3 c_C = X_CW_ * c_W;
+    const Vec3 c_C = X_CW_true_ * c_W;
     // Depth pixels the visible part of the ball covers.
     const double r_px = camera_.depth.fx * R / c_C.z();
     const double depth_pixels = kPi * r_px * r_px * visible;
     if (depth_pixels < model_.min_depth_pixels) continue;
-    if (rng_.bernoulli(model_.miss_probability)) continue;
+    // Misses as a two-state Markov chain whose long-run rate is miss_probability and whose
+    // lag-1 correlation is miss_correlation: after a miss, the next frame misses with
+    // m + rho (1 - m), after a detection with m (1 - rho). rho = 0: independent misses.
+    const double m = model_.miss_probability;
+    const double rho = model_.miss_correlation;
+    bool& missed_last = missed_[balls[i].id];
+    const double p_miss = missed_last ? m + rho * (1.0 - m) : m * (1.0 - rho);
+    missed_last = rng_.bernoulli(p_miss);
+    if (missed_last) continue;
     const Vec3 ray = c_C.normalized();
     const Vec3 across1 = ray.cross(Vec3::UnitY()).normalized();
     const Vec3 across2 = ray.cross(across1);

@@ -22,12 +22,15 @@
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/drivers/dynamixel/emulated_arm_bus.hpp"
 #include "gk/sim/sim_servo_bus.hpp"
+#include "gk/sim/model_error.hpp"
+#include "gk/sim/timing.hpp"
 
 namespace gk {
 namespace {
 
 struct CameraSlot {
   std::unique_ptr<SimCamera> camera;
+  std::optional<FramePipeline> pipeline; ///< Latency, stalls, lost frames, timestamp errors.
   double period = 0.0;       ///< Seconds between exposures.
   double t_next_frame = 0.0; ///< Seconds, next mid-exposure.
   std::int64_t frame_number = 0;
@@ -35,7 +38,7 @@ struct CameraSlot {
 
 // One simulated camera per configured camera, each with its own random stream and a
 // random phase: cameras run free of the shots and of each other.
-std::vector<CameraSlot> makeCameras(const Config& c, int shot) {
+std::vector<CameraSlot> makeCameras(const Config& c, const TruePlant& plant, int shot) {
   std::vector<const CameraConfig*> configs{&c.camera};
   for (const CameraConfig& extra : c.extra_cameras) configs.push_back(&extra);
   std::vector<CameraSlot> slots;
@@ -45,12 +48,13 @@ std::vector<CameraSlot> makeCameras(const Config& c, int shot) {
     CameraSlot slot;
     slot.period = 1.0 / cam.rate;
     slot.t_next_frame = rng.uniform(0.0, slot.period);
+    slot.pipeline.emplace(c.sim.timing, cam.latency, shotRng(c.sim.seed, shot, ShotStream::FirstPipeline, k));
     switch (c.sim.sensor) {
     case SensorKind::Detections:
-      slot.camera = std::make_unique<DetectionCamera>(cam, c.vision, c.sim.camera_model, rng);
+      slot.camera = std::make_unique<DetectionCamera>(cam, c.vision, c.sim.camera_model, rng, &plant.cameras[k]);
       break;
     case SensorKind::Rgbd:
-      slot.camera = std::make_unique<RgbdCamera>(cam, c.vision, c.sim, rng);
+      slot.camera = std::make_unique<RgbdCamera>(cam, c.vision, c.sim, rng, &plant.cameras[k]);
       break;
     }
     slots.push_back(std::move(slot));
@@ -58,14 +62,18 @@ std::vector<CameraSlot> makeCameras(const Config& c, int shot) {
   return slots;
 }
 
-std::unique_ptr<SimulatedServoBus> makeServoBus(const Config& c) {
+std::unique_ptr<SimulatedServoBus> makeServoBus(const Config& c, const TruePlant& plant) {
+  std::unique_ptr<SimulatedServoBus> bus;
   switch (c.sim.servo_bus) {
   case ServoBusKind::Emulated:
-    return std::make_unique<dxl::EmulatedArmBus>(c.arm);
+    bus = std::make_unique<dxl::EmulatedArmBus>(c.arm);
+    break;
   case ServoBusKind::Direct:
+    bus = std::make_unique<SimServoBus>(c.arm);
     break;
   }
-  return std::make_unique<SimServoBus>(c.arm);
+  bus->scalePlant(plant.speed_scale, plant.acceleration_scale);
+  return bus;
 }
 
 /// Whether camera `cam` exposes a frame by t_after (seconds); if so its frame number,
@@ -165,6 +173,7 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
     throw ConfigError("arm.ready: the ready pose (" + std::to_string(config_.arm.ready.x) + ", " +
                       std::to_string(config_.arm.ready.y) + ") m is out of the arm's reach or joint limits");
   reach_ = makeReachModel(config_.planner, config_.arm);
+  plant_ = drawTruePlant(config_);
   (void)makePlanner(config_.planner, config_.arm, reach_);
 }
 
@@ -180,18 +189,20 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   const std::vector<BallFate> unguarded = runUnguarded(c, shot);
 
   World world(c.sim, c.arm, true);
-  const std::unique_ptr<SimulatedServoBus> bus_ptr = makeServoBus(c);
+  const std::unique_ptr<SimulatedServoBus> bus_ptr = makeServoBus(c, plant_);
   SimulatedServoBus& bus = *bus_ptr;
   ArmController controller(c.arm, bus);
   const JointAngles q_ready = *controller.readyAngles();
   bus.reset(q_ready);
   world.placeArm(q_ready);
   auto planner = makePlanner(c.planner, c.arm, reach_);
-  std::vector<CameraSlot> cameras = makeCameras(c, index);
+  std::vector<CameraSlot> cameras = makeCameras(c, plant_, index);
   const double control_period = 1.0 / c.arm.control_rate;
   double t_next_control = 0.0;
   // Frames on their way to the planner, ordered by delivery time, then camera, then frame number.
   std::map<std::tuple<double, std::size_t, std::int64_t>, DetectionFrame> in_flight;
+  // Real time: the pipeline's verdict on each frame a capture thread is working on, by camera and frame number.
+  std::map<std::pair<std::size_t, std::int64_t>, FrameDelivery> pending;
   std::optional<Pose2> target;
 
   Clock clock{c.sim.physics_dt};
@@ -211,9 +222,12 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
       for (std::size_t k = 0; k < workers.size(); ++k) {
         for (CaptureWorker<DetectionFrame>::Done& d : workers[k]->collect()) {
           result.stats.max_processing = std::max(result.stats.max_processing, d.processing);
-          const double t_deliver = std::max(d.frame.t_exposure + cameras[k].camera->config().latency, d.t_done);
           const std::int64_t n = d.frame.frame_number;
-          in_flight.emplace(std::tuple{t_deliver, k, n}, std::move(d.frame));
+          const auto it = pending.find({k, n});
+          const FrameDelivery delivery = it->second;
+          pending.erase(it);
+          d.frame.t_exposure += delivery.timestamp_error;
+          in_flight.emplace(std::tuple{std::max(delivery.t_deliver, d.t_done), k, n}, std::move(d.frame));
         }
       }
     }
@@ -251,13 +265,22 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
       const std::optional<std::int64_t> due = dueExposure(cam, t_after);
       if (!due) continue;
       const std::int64_t n = *due;
+      const FrameDelivery delivery = cam.pipeline->next(t_after);
+      if (delivery.lost) {
+        ++result.stats.frames_lost;
+        continue;
+      }
       if (real_time) {
         if (!workers[k]->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t_after, n))
           ++result.stats.frames_dropped;
+        else
+          pending.emplace(std::pair{k, n}, delivery);
         continue;
       }
       Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
-      in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
+      DetectionFrame frame = cam.camera->capture(scene, t_after, n);
+      frame.t_exposure += delivery.timestamp_error;
+      in_flight.emplace(std::tuple{delivery.t_deliver, k, n}, std::move(frame));
     }
     if (released == shot.balls.size() && world.allSettled()) break;
   }
@@ -277,7 +300,7 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
   trace.release = shot.balls.front();
   const BallColor color = trace.release.color;
   World world(c.sim, c.arm, false);
-  std::vector<CameraSlot> cameras = makeCameras(c, index);
+  std::vector<CameraSlot> cameras = makeCameras(c, plant_, index);
   Tracker seed(c.planner.tracker);
   KalmanTracker kalman(c.planner.tracker, c.planner.filter);
   std::map<std::tuple<double, std::size_t, std::int64_t>, DetectionFrame> in_flight;
@@ -330,8 +353,12 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       const std::optional<std::int64_t> due = dueExposure(cam, t_after);
       if (!due) continue;
       const std::int64_t n = *due;
+      const FrameDelivery delivery = cam.pipeline->next(t_after);
+      if (delivery.lost) continue;
       Scene scene{&world.balls(), {}, c.sim.ball.radius};
-      in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
+      DetectionFrame frame = cam.camera->capture(scene, t_after, n);
+      frame.t_exposure += delivery.timestamp_error;
+      in_flight.emplace(std::tuple{delivery.t_deliver, k, n}, std::move(frame));
     }
     if (trace.crossed || (released == shot.balls.size() && world.allSettled())) break;
   }

@@ -652,8 +652,9 @@ void D435Renderer::render(const Scene& scene, double t_exposure, std::int64_t fr
   m.renderColor(bits, out.color);
 }
 
-RgbdCamera::RgbdCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng)
-    : camera_(camera), renderer_(camera, sim), detector_(camera, vision), rng_(rng) {}
+RgbdCamera::RgbdCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng,
+                       const CameraConfig* true_camera)
+    : camera_(camera), renderer_(true_camera ? *true_camera : camera, sim), detector_(camera, vision), rng_(rng) {}
 
 DetectionFrame RgbdCamera::capture(const Scene& scene, double t_exposure, std::int64_t frame_number) {
   renderer_.render(scene, t_exposure, frame_number, rng_, frame_);

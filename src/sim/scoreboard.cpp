@@ -25,9 +25,20 @@ std::string_view toString(BallFate f) {
   return "unknown";
 }
 
+std::pair<double, double> BandScore::saveRateInterval95() const {
+  if (on_target <= 0) return {0.0, 1.0};
+  constexpr double z = 1.959963984540054;  // the normal's 97.5 % quantile
+  const double n = on_target;
+  const double p = saveRate();
+  const double centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+  const double half = z / (1.0 + z * z / n) * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 Scoreboard::Scoreboard() {
-  // The bands of the issue tracker's acceptance tests: 1-1.5, 1.5-2, 2-3, 3-4 m/s.
-  for (const auto& [lo, hi] : {std::pair{1.0, 1.5}, {1.5, 2.0}, {2.0, 3.0}, {3.0, 4.0}}) {
+  // The bands of the issue tracker's acceptance tests: 1-1.5, 1.5-2, 2-3, 3-4 m/s, and
+  // 4-5, 5-6 m/s for the hard preset's throws (empty bands are left out of the table).
+  for (const auto& [lo, hi] : {std::pair{1.0, 1.5}, {1.5, 2.0}, {2.0, 3.0}, {3.0, 4.0}, {4.0, 5.0}, {5.0, 6.0}}) {
     BandScore b;
     b.min_speed = lo;
     b.max_speed = hi;
@@ -56,13 +67,16 @@ void Scoreboard::add(const ShotResult& shot) {
 }
 
 std::string Scoreboard::table() const {
-  std::string s = fmt::format("{:<14} {:>6} {:>10} {:>6} {:>10}\n", "speed band", "balls", "on target", "saves",
-                              "save rate");
+  std::string s = fmt::format("{:<14} {:>6} {:>10} {:>6}   {}\n", "speed band", "balls", "on target", "saves",
+                              "save rate [95 % interval]");
   auto row = [&](const std::string& name, const BandScore& b) {
-    const std::string rate = b.on_target > 0 ? fmt::format("{:.1f} %", 100.0 * b.saveRate()) : "-";
-    s += fmt::format("{:<14} {:>6} {:>10} {:>6} {:>10}\n", name, b.balls, b.on_target, b.saves, rate);
+    const auto [lo, hi] = b.saveRateInterval95();
+    const std::string rate =
+        b.on_target > 0 ? fmt::format("{:.1f} %  [{:.1f}, {:.1f}]", 100.0 * b.saveRate(), 100.0 * lo, 100.0 * hi) : "-";
+    s += fmt::format("{:<14} {:>6} {:>10} {:>6}   {}\n", name, b.balls, b.on_target, b.saves, rate);
   };
-  for (const BandScore& b : bands_) row(fmt::format("{:.1f}-{:.1f} m/s", b.min_speed, b.max_speed), b);
+  for (const BandScore& b : bands_)
+    if (b.balls > 0) row(fmt::format("{:.1f}-{:.1f} m/s", b.min_speed, b.max_speed), b);
   row("all", total_);
   if (deflected_in_ > 0) s += fmt::format("({} off-target balls deflected into the goal)\n", deflected_in_);
   const ReboundSummary r = rebounds();
@@ -116,8 +130,9 @@ std::string Scoreboard::shotLine(const ShotResult& shot) {
 }
 
 std::string Scoreboard::bandJson(const BandScore& b) {
-  return fmt::format(R"({{"min_speed": {:.1f}, "max_speed": {:.1f}, "balls": {}, "on_target": {}, "saves": {}, "save_rate": {:.6f}}})",
-                     b.min_speed, b.max_speed, b.balls, b.on_target, b.saves, b.saveRate());
+  const auto [lo, hi] = b.saveRateInterval95();
+  return fmt::format(R"({{"min_speed": {:.1f}, "max_speed": {:.1f}, "balls": {}, "on_target": {}, "saves": {}, "save_rate": {:.6f}, "save_rate_ci95": [{:.6f}, {:.6f}]}})",
+                     b.min_speed, b.max_speed, b.balls, b.on_target, b.saves, b.saveRate(), lo, hi);
 }
 
 std::string Scoreboard::json(const Config& config) const {

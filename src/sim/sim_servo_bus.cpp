@@ -25,6 +25,10 @@ BusResult SimServoBus::readPositions(JointAngles& q_present) {
   return {};
 }
 
+void SimServoBus::scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) {
+  for (std::size_t i = 0; i < 3; ++i) servos_[i].scalePlant(speed_scale[i], acceleration_scale[i]);
+}
+
 JointAngles SimServoBus::truePositions() const {
   return {servos_[0].position(), servos_[1].position(), servos_[2].position()};
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// Dynamixel servos as the arm sees them: model data, a physical motion model, and
 /// the bus interface that the simulator and (later) the Dynamixel driver implement.
+#include <array>
 #include <deque>
 #include <string>
 #include <string_view>
@@ -51,6 +52,10 @@ public:
   double presentPosition() const;                 ///< Radians, as the servo reports it (quantised).
   double activeGoal() const { return goal_; }     ///< Radians, the goal the motor is driving to.
 
+  /// A servo that is not its datasheet (the simulator's model error, sim.model_error): its
+  /// no-load speed and its acceleration times these factors (> 0), from the next step on.
+  void scalePlant(double speed_scale, double acceleration_scale);
+
 private:
   /// Goal joint angle (radians) as the Goal Position register can hold it.
   double quantise(double q) const;
@@ -99,6 +104,9 @@ public:
   virtual void step(double dt) = 0;
   /// The true joint angles (radians).
   virtual JointAngles truePositions() const = 0;
+  /// Joint i's servo has speed_scale[i] times its datasheet no-load speed and
+  /// acceleration_scale[i] times its configured acceleration (ServoMotion::scalePlant).
+  virtual void scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) = 0;
 };
 
 } // namespace gk

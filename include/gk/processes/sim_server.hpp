@@ -50,6 +50,7 @@ public:
   struct Stats {
     long frames = 0;        ///< Frames (or detection messages) published.
     long frames_dropped = 0; ///< Exposures skipped: that camera's render thread was still busy.
+    long frames_lost = 0;    ///< Exposures the simulated camera pipeline lost (sim.timing).
     long arm_status = 0;    ///< Arm status messages heard.
     long rejected = 0;      ///< Arm status messages refused.
     long steps = 0;         ///< Physics steps run.

@@ -3,6 +3,7 @@
 /// planner's input: this detection-level model implements it now; the rendered D435
 /// with the real detector implements it too.
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "gk/common/rng.hpp"
@@ -30,10 +31,15 @@ public:
 
 /// Reports each ball centre the real detector would find: inside the colour image,
 /// within the depth range and the volume mask, not hidden behind another ball or the
-/// arm, with D435 range noise (Intel's RMS model), lateral pixel noise and random misses.
+/// arm, with D435 range noise (Intel's RMS model), lateral pixel noise and misses, random
+/// or in bursts (camera_model.miss_correlation).
 class DetectionCamera final : public SimCamera {
 public:
-  DetectionCamera(const CameraConfig& camera, const VisionConfig& vision, const CameraModelConfig& model, Rng rng);
+  /// `camera` is the configured (calibrated) camera, the pose detections are reported in;
+  /// `true_camera`, where given, is where it truly is (sim.model_error), the pose the scene
+  /// is seen from. Without it the two are the same.
+  DetectionCamera(const CameraConfig& camera, const VisionConfig& vision, const CameraModelConfig& model, Rng rng,
+                  const CameraConfig* true_camera = nullptr);
 
   const CameraConfig& config() const override { return camera_; }
   DetectionFrame capture(const Scene& scene, double t_exposure, std::int64_t frame_number) override;
@@ -43,13 +49,16 @@ public:
   double visibleFraction(const Scene& scene, std::size_t index) const;
 
 private:
-  CameraConfig camera_;
+  CameraConfig camera_;      ///< As configured: detections are reported in its pose.
+  CameraConfig true_camera_; ///< As it is: the scene is seen from its pose.
   VisionConfig vision_;
   CameraModelConfig model_;
-  Iso3 X_WC_;
-  Iso3 X_CW_;
-  Iso3 X_color_W_;
+  Iso3 X_WC_;                ///< The configured pose.
+  Iso3 X_WC_true_;
+  Iso3 X_CW_true_;
+  Iso3 X_color_W_true_;
   Rng rng_;
+  std::map<int, bool> missed_;  ///< By ball id: whether the last frame missed it (bursts of misses).
 };
 
 } // namespace gk

@@ -2,7 +2,9 @@
 /// Simulator configuration. Physical parameters come from real hardware; the
 /// source of each default is in docs/physics.md.
 #include <array>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gk/common/schema.hpp"
@@ -62,6 +64,9 @@ struct ShotConfig {
 /// The detection-level camera model: what the real detector delivers, without rendering.
 struct CameraModelConfig {
   double miss_probability = 0.02;  ///< Probability that a visible ball is not detected in a frame.
+  /// Lag-1 correlation of a ball's misses from frame to frame: 0 independent, towards 1 in
+  /// ever longer bursts (blur, a shadow, a hand), the long-run rate staying miss_probability.
+  double miss_correlation = 0.0;
   /// Range noise of a centre = this * depthRms(z) / sqrt(N), N the depth pixels on the ball:
   /// a sphere fit averages its pixels. 1 would be independent pixels; 5 is what the real
   /// detector achieves on rendered D435 frames (`goalkeeper bench vision`: 0.4, 2.5, 10 and
@@ -77,6 +82,7 @@ struct CameraModelConfig {
   template <class V>
   void visit(V& v) {
     v.value("miss_probability", miss_probability, Range{0.0, 1.0}, "probability a visible ball is missed");
+    v.value("miss_correlation", miss_correlation, Range{0.0, 0.99}, "lag-1 correlation of a ball's misses (bursts)");
     v.value("depth_noise_scale", depth_noise_scale, Range{0.0, 100.0},
             "range noise = this * depth RMS / sqrt(depth pixels on the ball)");
     v.value("min_depth_pixels", min_depth_pixels, Range{0.0, 100000.0}, "depth pixels a ball must cover to be detected");
@@ -179,6 +185,58 @@ struct RenderConfig {
   }
 };
 
+/// The camera pipeline's timing between an exposure and the planner, for both sensors
+/// (FramePipeline, gk/sim/timing.hpp). The mean latency is camera.latency. Defaults: none
+/// of it (every frame exactly camera.latency late, with its true timestamp); sim.preset
+/// sets the measured values (docs/physics.md).
+struct TimingConfig {
+  /// Seconds, standard deviation of a frame's latency around camera.latency (lognormal:
+  /// never negative, a tail of late frames). 0 = every frame exactly camera.latency late.
+  double latency_jitter = 0.0;
+  double stall_probability = 0.0; ///< Per frame: probability that the pipeline stalls (USB, driver, host).
+  double stall_duration = 0.1;    ///< Seconds, mean of a stall's (exponential) length; it holds every frame behind it.
+  double drop_probability = 0.0;  ///< Per frame: probability that a burst of lost frames starts.
+  double drop_burst_frames = 1.0; ///< Frames, mean length of a burst of lost frames (geometric); 1 = single frames.
+  double timestamp_bias = 0.0;    ///< Seconds added to every frame's reported mid-exposure time, unknown to the planner.
+  double timestamp_jitter = 0.0;  ///< Seconds, standard deviation of each frame's timestamp error.
+
+  template <class V>
+  void visit(V& v) {
+    v.value("latency_jitter", latency_jitter, Range{0.0, 1.0}, "s, std dev of a frame's latency around camera.latency");
+    v.value("stall_probability", stall_probability, Range{0.0, 1.0}, "per frame, probability the pipeline stalls");
+    v.value("stall_duration", stall_duration, Range{0.0, 5.0}, "s, mean length of a stall");
+    v.value("drop_probability", drop_probability, Range{0.0, 1.0}, "per frame, probability a burst of lost frames starts");
+    v.value("drop_burst_frames", drop_burst_frames, Range{1.0, 1000.0}, "frames, mean length of a burst of lost frames");
+    v.value("timestamp_bias", timestamp_bias, Range{-1.0, 1.0}, "s, error of every frame's timestamp (planner unaware)");
+    v.value("timestamp_jitter", timestamp_jitter, Range{0.0, 1.0}, "s, std dev of a frame's timestamp error");
+  }
+};
+
+/// The simulated robot is not the planner's model of it: drawn once per match (from
+/// sim.seed), each joint's servo is faster or slower than the datasheet the planner's reach
+/// model assumes, the supply sags, and the camera is not quite where its calibration puts
+/// it. Defaults: none (the plant is the model).
+struct ModelErrorConfig {
+  /// Fraction: each joint's no-load speed is drawn uniform in 1 +- this times the datasheet's.
+  double servo_speed = 0.0;
+  /// Fraction: each joint's acceleration (arm.*.max_acceleration) likewise.
+  double servo_acceleration = 0.0;
+  /// Volts at the servos. The datasheets' figures are at 12 V; at 11.1 V the MX-28 makes
+  /// 50 rpm and 2.3 N m instead of 55 and 2.5 (-9 %, -8 %, reference.md), taken linear in volts.
+  double supply_voltage = 12.0;
+  double camera_position = 0.0;  ///< Metres, std dev per axis of the true camera position about the configured one.
+  double camera_angle_deg = 0.0; ///< Degrees, std dev of the true roll, pitch and yaw about the configured ones.
+
+  template <class V>
+  void visit(V& v) {
+    v.value("servo_speed", servo_speed, Range{0.0, 0.9}, "fraction, spread of each servo's true no-load speed");
+    v.value("servo_acceleration", servo_acceleration, Range{0.0, 0.9}, "fraction, spread of each servo's true acceleration");
+    v.value("supply_voltage", supply_voltage, Range{7.0, 14.8}, "V at the servos (datasheets at 12 V)");
+    v.value("camera_position", camera_position, Range{0.0, 0.5}, "m, std dev of the true camera position per axis");
+    v.value("camera_angle_deg", camera_angle_deg, Range{0.0, 20.0}, "degrees, std dev of the true camera angles");
+  }
+};
+
 /// What the planner is fed in simulation.
 enum class SensorKind {
   Detections, ///< The detection-level camera model: fast, no images.
@@ -197,7 +255,22 @@ enum class ServoBusKind {
 inline constexpr Choice<ServoBusKind> kServoBusKindChoices[] = {{"emulated", ServoBusKind::Emulated},
                                                                 {"direct", ServoBusKind::Direct}};
 
+/// A whole world at once (sim.preset): a layer of settings beneath the configuration
+/// file and --set, which override any of them. docs/physics.md gives every number's source.
+enum class SimPreset {
+  Ideal,     ///< Every key at its built-in default: the world of the project's first figures.
+  Realistic, ///< What the real D435, servos and throwers measure (docs/physics.md).
+  Hard,      ///< A demanding user's test: fast and close shots, long latency, blind releases, model error.
+};
+
+inline constexpr Choice<SimPreset> kSimPresetChoices[] = {
+    {"ideal", SimPreset::Ideal}, {"realistic", SimPreset::Realistic}, {"hard", SimPreset::Hard}};
+
+/// The settings a preset stands for: gk/sim/presets.hpp.
+
 struct SimConfig {
+  /// Applied beneath the file and --set (see SimPreset); `config show` prints the result.
+  SimPreset preset = SimPreset::Ideal;
   SensorKind sensor = SensorKind::Detections;  ///< Overridden by `goalkeeper sim --sensor`.
   ServoBusKind servo_bus = ServoBusKind::Emulated;
   int seed = 1;                     ///< Seed of every random draw; overridden by --seed.
@@ -212,9 +285,13 @@ struct SimConfig {
   ShotConfig shots;
   CameraModelConfig camera_model;
   RenderConfig render;
+  TimingConfig timing;
+  ModelErrorConfig model_error;
 
   template <class V>
   void visit(V& v) {
+    v.choice("preset", preset, std::span{kSimPresetChoices},
+             "ideal, realistic or hard: a world's settings beneath this file and --set (docs/physics.md)");
     v.choice("sensor", sensor, std::span{kSensorKindChoices}, "detections (camera model) or rgbd (rendered frames + detector)");
     v.choice("servo_bus", servo_bus, std::span{kServoBusKindChoices},
              "emulated (driver packets into emulated servos) or direct (servo model, no packets)");
@@ -230,6 +307,8 @@ struct SimConfig {
     v.section("shots", shots, "how balls are rolled");
     v.section("camera_model", camera_model, "detection-level camera model");
     v.section("render", render, "rendered D435: scene colours, lighting and depth artefacts");
+    v.section("timing", timing, "camera pipeline timing: latency jitter, stalls, lost frames, timestamp errors");
+    v.section("model_error", model_error, "the simulated robot against the planner's model: servos, supply, camera pose");
   }
 };
 

@@ -8,6 +8,7 @@
 
 #include "gk/arm/reach.hpp"
 #include "gk/config/config.hpp"
+#include "gk/sim/model_error.hpp"
 #include "gk/sim/shots.hpp"
 #include "gk/sim/world.hpp"
 
@@ -39,6 +40,7 @@ struct ShotStats {
   int unreachable = 0;
   double duration = 0.0;   ///< Seconds of simulated time.
   int frames_dropped = 0;  ///< Real time only: exposures skipped because that camera's thread was still busy.
+  int frames_lost = 0;     ///< Exposures the camera pipeline lost (sim.timing's bursts of lost frames).
   double max_processing = 0.0; ///< Real time only: longest capture (render + detect), seconds.
 };
 
@@ -85,12 +87,15 @@ public:
   PredictionTrace tracePrediction(int index) const;
 
   const Config& config() const { return config_; }
+  /// The robot as it truly is this match (sim.model_error).
+  const TruePlant& plant() const { return plant_; }
 
 private:
   ShotResult run(int index, bool real_time) const;
 
   Config config_;
   std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner.
+  TruePlant plant_; ///< The robot as it truly is this match (sim.model_error), against reach_'s datasheet.
 };
 
 /// The time step loop shared by both runs of a shot ends when every ball has been

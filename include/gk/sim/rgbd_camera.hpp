@@ -54,7 +54,10 @@ private:
 /// Renders each frame and runs BallDetector on it: the whole vision pipeline in the loop.
 class RgbdCamera final : public SimCamera {
 public:
-  RgbdCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng);
+  /// `camera` is the configured (calibrated) camera the detector works with; `true_camera`,
+  /// where given, is where it truly is (sim.model_error), the pose the scene is rendered from.
+  RgbdCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng,
+             const CameraConfig* true_camera = nullptr);
 
   const CameraConfig& config() const override { return camera_; }
   DetectionFrame capture(const Scene& scene, double t_exposure, std::int64_t frame_number) override;

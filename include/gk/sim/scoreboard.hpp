@@ -2,6 +2,7 @@
 /// Scores of a simulated match, by speed band, as a table and as JSON.
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gk/config/config.hpp"
@@ -18,6 +19,9 @@ struct BandScore {
 
   /// saves / on_target, or 0 with no ball on target.
   double saveRate() const { return on_target > 0 ? static_cast<double>(saves) / on_target : 0.0; }
+  /// The 95 % confidence interval of the save rate (Wilson's score interval, which stays
+  /// inside [0, 1] and is honest at 0 or 100 %); [0, 1] with no ball on target.
+  std::pair<double, double> saveRateInterval95() const;
 };
 
 /// Where blocked balls went (BallOutcome::rebound_heading, aim_error).

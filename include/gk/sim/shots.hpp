@@ -26,7 +26,9 @@ struct Shot {
 
 /// The random streams of one shot, kept apart so that, e.g., a camera that draws
 /// more noise never changes where the balls go.
-enum class ShotStream : std::uint64_t { Balls = 0, FirstCamera = 1 };  ///< Camera k uses FirstCamera + k.
+/// Camera k uses FirstCamera + k for its images and FirstPipeline + k for its timing
+/// (sim.timing), so that timing draws never change what a camera sees.
+enum class ShotStream : std::uint64_t { Balls = 0, FirstCamera = 1, FirstPipeline = 128 };
 
 /// The generator for one purpose of shot `index` under `seed`.
 inline Rng shotRng(int seed, int index, ShotStream purpose, std::uint64_t sub = 0) {

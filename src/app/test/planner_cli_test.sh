@@ -8,12 +8,20 @@ gk="$1"
 "$gk" bench planner --shots 12 --jobs 2 --json "$tmp/bp.json" >"$tmp/out" 2>"$tmp/err"
 check "bench planner exits 0" test $? -eq 0
 for key in '"planners"' '"seed": {' '"kalman": {' '"oracle": {' '"bands"' '"prediction_error_mm"' '"300"' '"200"' '"100"' \
-  '"gap_to_oracle_points"'; do
+  '"gap_to_oracle_points"' '"none": {' '"save_rate_ci95"' '"preset": "ideal"'; do
   check "bench JSON has $key" grep -q "$key" "$tmp/bp.json"
 done
 if command -v python3 >/dev/null; then
-  check "bench JSON parses" python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert len(d["planners"]["kalman"]["bands"]) == 4' "$tmp/bp.json"
+  check "bench JSON parses" python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert len(d["planners"]["kalman"]["bands"]) == 6' "$tmp/bp.json"
 fi
+# --preset chooses the world; an unknown one is refused by name.
+"$gk" bench planner --shots 4 --preset hard --json "$tmp/bph.json" >"$tmp/outh" 2>"$tmp/errh"
+check "bench planner --preset hard exits 0" test $? -eq 0
+check "bench planner --preset hard says so" grep -q "preset hard" "$tmp/outh"
+check "bench JSON names the preset" grep -q '"preset": "hard"' "$tmp/bph.json"
+"$gk" bench planner --shots 4 --preset harder >/dev/null 2>"$tmp/errp"
+check "an unknown --preset exits 2" test $? -eq 2
+check "an unknown --preset is named" grep -q "harder" "$tmp/errp"
 check "bench prints the save-rate table" grep -q "kalman-oracle" "$tmp/out"
 check "bench prints the prediction table" grep -q "goal-line crossing error" "$tmp/out"
 

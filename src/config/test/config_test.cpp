@@ -785,3 +785,39 @@ TEST(Config, DefaultYamlLoadsBackToDefaults) {
 
 }  // namespace
 }  // namespace gk
+
+namespace gk {
+
+// Every preset loads and passes validation, and says which it is.
+TEST(ConfigPreset, EveryPresetLoads) {
+  for (const auto& [name, preset] : kSimPresetChoices) {
+    const Config c = loadConfigFromString("", "test", {"sim.preset=" + std::string(name)});
+    EXPECT_EQ(c.sim.preset, preset) << name;
+    EXPECT_NO_THROW(validate(c)) << name;
+  }
+}
+
+// A preset is a layer beneath the file and --set: it sets its keys, and what the file or --set says wins.
+TEST(ConfigPreset, FileAndSetWinOverThePreset) {
+  const Config hard = loadConfigFromString("sim:\n  preset: hard\n", "test");
+  EXPECT_DOUBLE_EQ(hard.sim.shots.speed_max, 6.0);
+  EXPECT_DOUBLE_EQ(hard.camera.latency, 0.1);
+  EXPECT_GT(hard.sim.model_error.servo_speed, 0.0);
+  // The file's own key wins, wherever it stands relative to the preset key.
+  const Config file_wins = loadConfigFromString("sim:\n  shots:\n    speed_max: 3.0\n  preset: hard\n", "test");
+  EXPECT_DOUBLE_EQ(file_wins.sim.shots.speed_max, 3.0);
+  EXPECT_DOUBLE_EQ(file_wins.camera.latency, 0.1);
+  const Config set_wins = loadConfigFromString("", "test", {"sim.preset=hard", "camera.latency=0.05"});
+  EXPECT_DOUBLE_EQ(set_wins.camera.latency, 0.05);
+  // --set can choose the preset a file names another one than.
+  const Config chosen = loadConfigFromString("sim:\n  preset: hard\n", "test", {"sim.preset=ideal"});
+  EXPECT_EQ(yamlOf(chosen), yamlOf(Config{}));
+}
+
+// A relation across keys is checked with the preset applied: speed_min above the hard preset's maximum is refused.
+TEST(ConfigPreset, RelationsSeeThePreset) {
+  EXPECT_NO_THROW(loadConfigFromString("", "test", {"sim.preset=hard", "sim.shots.speed_min=5"}));
+  EXPECT_THROW(loadConfigFromString("", "test", {"sim.shots.speed_min=5"}), ConfigError);
+}
+
+} // namespace gk

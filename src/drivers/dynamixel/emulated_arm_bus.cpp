@@ -52,6 +52,11 @@ BusResult EmulatedArmBus::writeGoals(const JointAngles& q_goal) { return driver_
 
 BusResult EmulatedArmBus::readPositions(JointAngles& q_present) { return driver_.readPositions(q_present); }
 
+void EmulatedArmBus::scalePlant(const std::array<double, 3>& speed_scale,
+                                const std::array<double, 3>& acceleration_scale) {
+  for (std::size_t i = 0; i < 3; ++i) servos_[i]->scalePlant(speed_scale[i], acceleration_scale[i]);
+}
+
 JointAngles EmulatedArmBus::truePositions() const {
   return {servos_[0]->motion().position(), servos_[1]->motion().position(), servos_[2]->motion().position()};
 }

@@ -1,0 +1,70 @@
+#pragma once
+/// The worlds of sim.preset. Every number's source is in docs/physics.md ("Presets").
+/// Header-only: the config loader applies them, and gk::config does not link gk::sim.
+#include <span>
+#include <string_view>
+
+#include "gk/sim/config.hpp"
+
+namespace gk {
+
+namespace preset_detail {
+
+// Measured: the D435's exposure-to-host latency, its bursts and stalls, and the servos and
+// calibration as a real robot has them.
+inline constexpr std::string_view kRealistic[] = {
+    "camera.latency=0.085",
+    "sim.timing.latency_jitter=0.008",
+    "sim.timing.stall_probability=0.001",
+    "sim.timing.stall_duration=0.1",
+    "sim.timing.drop_probability=0.005",
+    "sim.timing.drop_burst_frames=2",
+    "sim.timing.timestamp_jitter=0.0005",
+    "sim.camera_model.miss_correlation=0.5",
+    "sim.model_error.servo_speed=0.1",
+    "sim.model_error.servo_acceleration=0.1",
+    "sim.model_error.supply_voltage=11.1",
+    "sim.model_error.camera_position=0.01",
+    "sim.model_error.camera_angle_deg=0.5",
+};
+
+// The test a demanding user would set: 1-6 m/s from 0.8-2.5 m, 100 ms with jitter and
+// stalls, long bursts of misses and lost frames, the colour stream's timestamp offset,
+// +-20 % servos.
+inline constexpr std::string_view kHard[] = {
+    "sim.shots.speed_min=1.0",
+    "sim.shots.speed_max=6.0",
+    "sim.shots.release_distance_min=0.8",
+    "sim.shots.release_distance_max=2.5",
+    "camera.latency=0.1",
+    "sim.timing.latency_jitter=0.02",
+    "sim.timing.stall_probability=0.005",
+    "sim.timing.stall_duration=0.15",
+    "sim.timing.drop_probability=0.01",
+    "sim.timing.drop_burst_frames=3",
+    "sim.timing.timestamp_bias=0.008",
+    "sim.timing.timestamp_jitter=0.001",
+    "sim.camera_model.miss_probability=0.05",
+    "sim.camera_model.miss_correlation=0.7",
+    "sim.model_error.servo_speed=0.2",
+    "sim.model_error.servo_acceleration=0.2",
+    "sim.model_error.supply_voltage=11.1",
+    "sim.model_error.camera_position=0.02",
+    "sim.model_error.camera_angle_deg=1.0",
+};
+
+} // namespace preset_detail
+
+/// The settings (key=value, as --set takes them) `preset` stands for, applied beneath the
+/// configuration file and --set (the config loader); docs/physics.md gives their sources.
+inline std::span<const std::string_view> presetSettings(SimPreset preset) {
+  using namespace preset_detail;
+  switch (preset) {
+  case SimPreset::Ideal: return {};
+  case SimPreset::Realistic: return kRealistic;
+  case SimPreset::Hard: return kHard;
+  }
+  return {};
+}
+
+} // namespace gk

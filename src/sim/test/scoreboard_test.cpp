@@ -1,0 +1,46 @@
+#include "gk/sim/scoreboard.hpp"
+
+#include <gtest/gtest.h>
+
+namespace gk {
+
+// Wilson's 95 % interval: the textbook values, inside [0, 1] at 0 and 100 %, and nothing known without balls.
+TEST(BandScore, WilsonInterval) {
+  BandScore b;
+  b.on_target = 100;
+  b.saves = 90;
+  auto [lo, hi] = b.saveRateInterval95();
+  // Wilson score interval for 90 of 100 (z = 1.96): 0.8256 to 0.9448.
+  EXPECT_NEAR(lo, 0.8256, 5e-4);
+  EXPECT_NEAR(hi, 0.9448, 5e-4);
+  b.saves = 100;
+  std::tie(lo, hi) = b.saveRateInterval95();
+  EXPECT_NEAR(lo, 0.9630, 5e-4);
+  EXPECT_NEAR(hi, 1.0, 1e-12);
+  b.saves = 0;
+  std::tie(lo, hi) = b.saveRateInterval95();
+  EXPECT_NEAR(lo, 0.0, 1e-12);
+  EXPECT_NEAR(hi, 0.0370, 5e-4);
+  b.on_target = 0;
+  std::tie(lo, hi) = b.saveRateInterval95();
+  EXPECT_DOUBLE_EQ(lo, 0.0);
+  EXPECT_DOUBLE_EQ(hi, 1.0);
+}
+
+// The bands reach 6 m/s; a ball of exactly 6 m/s counts in the top band.
+TEST(Scoreboard, BandsReachSixMetresPerSecond) {
+  Scoreboard s;
+  ASSERT_EQ(s.bands().size(), 6u);
+  EXPECT_DOUBLE_EQ(s.bands().back().max_speed, 6.0);
+  ShotResult r;
+  BallOutcome o;
+  o.release.speed = 6.0;
+  o.on_target = true;
+  o.fate = BallFate::Stopped;
+  r.balls.push_back(o);
+  s.add(r);
+  EXPECT_EQ(s.bands().back().saves, 1);
+  EXPECT_EQ(s.bands()[3].balls, 0);
+}
+
+} // namespace gk
