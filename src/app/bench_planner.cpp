@@ -64,7 +64,7 @@ std::string gap(const BandScore& b, const BandScore& oracle) {
 int runBenchPlanner(const BenchPlannerOptions& options) {
   std::vector<std::string> overrides = seedOverride(options.seed);
   if (!options.preset.empty()) overrides.push_back("sim.preset=" + options.preset);
-  const std::optional<Config> loaded = loadCommandConfig(options.config, overrides);
+  const std::optional<Config> loaded = loadCommandConfig(options.config, overrides, kSimCommandDefaults);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
   if (options.shots < 1) {

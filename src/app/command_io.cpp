@@ -6,11 +6,12 @@
 
 namespace gk::app {
 
-std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std::vector<std::string>& extra) {
+std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std::vector<std::string>& extra,
+                                        const std::vector<std::string>& beneath) {
   std::vector<std::string> sets = options.sets;
   sets.insert(sets.end(), extra.begin(), extra.end());
   try {
-    return loadConfig(options.path, sets);
+    return loadConfig(options.path, sets, beneath);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     return std::nullopt;

@@ -12,7 +12,13 @@ namespace gk::app {
 
 /// The configuration of --config and --set, then `extra` overrides (e.g. from --seed);
 /// nullopt after logging the error naming the file, line and key.
-std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std::vector<std::string>& extra = {});
+/// `beneath`: the command's own defaults, beneath the file and --set (loadConfig).
+std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std::vector<std::string>& extra = {},
+                                        const std::vector<std::string>& beneath = {});
+
+/// The simulated world `goalkeeper sim` and the benches run unless the configuration names
+/// another (sim.preset): the measured one, not the kind one.
+inline const std::vector<std::string> kSimCommandDefaults{"sim.preset=realistic"};
 
 /// "sim.seed=S" for a --seed option, nothing for -1 (the configuration's own seed).
 std::vector<std::string> seedOverride(int seed);

@@ -20,16 +20,17 @@
 namespace gk::app {
 
 std::string matchSummary(const Scoreboard& board, const Config& config) {
-  return fmt::format("\n{} shots, {} balls, seed {}, planner {}: {} of {} on target saved ({:.1f} %), {} goals\n",
-                     board.shots(), board.balls(), config.sim.seed, choiceName(kPlannerKindChoices, config.planner.kind),
-                     board.saves(), board.onTarget(), 100.0 * board.saveRate(), board.goals()) +
+  return fmt::format("\n{} shots, {} balls, seed {}, preset {}, planner {}: {} of {} on target saved ({:.1f} %), {} goals\n",
+                     board.shots(), board.balls(), config.sim.seed, choiceName(kSimPresetChoices, config.sim.preset),
+                     choiceName(kPlannerKindChoices, config.planner.kind), board.saves(), board.onTarget(),
+                     100.0 * board.saveRate(), board.goals()) +
          board.table();
 }
 
 int runSim(const SimOptions& options) {
   std::vector<std::string> extra = seedOverride(options.seed);
   if (!options.sensor.empty()) extra.push_back("sim.sensor=" + options.sensor);
-  const std::optional<Config> loaded = loadCommandConfig(options.config, extra);
+  const std::optional<Config> loaded = loadCommandConfig(options.config, extra, kSimCommandDefaults);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
   if (options.lcm) return runSimLcm(options, config);

@@ -923,10 +923,12 @@ std::string locate(const Violation& v, const Locations& locations) {
   return message;
 }
 
-/// The layers in order: built-in defaults, the preset's settings (sim.preset), the file,
-/// the overrides. `relations`: check the keys against each other at the end.
+/// The layers in order: built-in defaults, the preset's settings (sim.preset), the
+/// command's own defaults (`beneath`), the file, the overrides. `relations`: check the keys
+/// against each other at the end.
 Config loadLayers(const std::optional<std::string>& yaml, const std::string& source_name,
-                  const std::vector<std::string>& overrides, SimPreset preset, bool relations) {
+                  const std::vector<std::string>& overrides, const std::vector<std::string>& beneath,
+                  SimPreset preset, bool relations) {
   Config config;
   Locations locations;
   for (const std::string_view setting : presetSettings(preset)) {
@@ -935,6 +937,10 @@ Config loadLayers(const std::optional<std::string>& yaml, const std::string& sou
     applyOverride(std::string(setting), config, ignored);
   }
   config.sim.preset = preset;
+  for (const auto& assignment : beneath) {
+    Locations ignored;
+    applyOverride(assignment, config, ignored);
+  }
   if (yaml) {
     const Source source{source_name, true};
     std::vector<YAML::Node> documents;
@@ -964,11 +970,11 @@ Config loadLayers(const std::optional<std::string>& yaml, const std::string& sou
 }
 
 Config load(const std::optional<std::string>& yaml, const std::string& source_name,
-            const std::vector<std::string>& overrides) {
+            const std::vector<std::string>& overrides, const std::vector<std::string>& beneath) {
   // sim.preset is a layer beneath the file and the overrides, so that what they say wins
   // over it: a first reading finds which preset they ask for.
-  const SimPreset preset = loadLayers(yaml, source_name, overrides, SimPreset::Ideal, false).sim.preset;
-  return loadLayers(yaml, source_name, overrides, preset, true);
+  Config asked = loadLayers(yaml, source_name, overrides, beneath, SimPreset::Ideal, false);
+  return loadLayers(yaml, source_name, overrides, beneath, asked.sim.preset, true);
 }
 
 // ---------------------------------------------------------------------------
@@ -1111,9 +1117,10 @@ std::string writeBody(Config config) {
 
 }  // namespace
 
-Config loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& beneath) {
   if (path.empty()) {
-    return load(std::nullopt, "", overrides);
+    return load(std::nullopt, "", overrides, beneath);
   }
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -1131,12 +1138,12 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
   if (in.bad()) {
     throw ConfigError(path + ": error while reading the configuration file");
   }
-  return load(text, path, overrides);
+  return load(text, path, overrides, beneath);
 }
 
 Config loadConfigFromString(const std::string& yaml, const std::string& source_name,
-                            const std::vector<std::string>& overrides) {
-  return load(yaml, source_name, overrides);
+                            const std::vector<std::string>& overrides, const std::vector<std::string>& beneath) {
+  return load(yaml, source_name, overrides, beneath);
 }
 
 std::string writeConfigYaml(const Config& config) {

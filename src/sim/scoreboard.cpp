@@ -138,7 +138,8 @@ std::string Scoreboard::bandJson(const BandScore& b) {
 std::string Scoreboard::json(const Config& config) const {
   const auto band = &Scoreboard::bandJson;
   std::string s = "{\n";
-  s += fmt::format("  \"seed\": {},\n  \"shots\": {},\n  \"balls\": {},\n", config.sim.seed, shots_, total_.balls);
+  s += fmt::format("  \"seed\": {},\n  \"preset\": \"{}\",\n  \"shots\": {},\n  \"balls\": {},\n", config.sim.seed,
+                   choiceName(kSimPresetChoices, config.sim.preset), shots_, total_.balls);
   s += fmt::format("  \"on_target\": {},\n  \"saves\": {},\n  \"goals\": {},\n  \"deflected_in\": {},\n",
                    total_.on_target, total_.saves, goals_, deflected_in_);
   s += fmt::format("  \"save_rate\": {:.6f},\n", total_.saveRate());

@@ -76,11 +76,17 @@ public:
 /// Keys the file leaves out keep their defaults. Unknown keys, wrong types,
 /// out-of-range values and inconsistent values (e.g. a minimum above its maximum)
 /// throw ConfigError.
-Config loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+/// sim.preset (gk/sim/presets.hpp) is a layer of settings beneath the file: the preset the
+/// file or an override names, else the one `beneath` names. `beneath` holds a command's
+/// own defaults ("key=value", applied beneath the file and the overrides): `goalkeeper sim`
+/// runs sim.preset=realistic unless the configuration says otherwise.
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides = {},
+                  const std::vector<std::string>& beneath = {});
 
 /// Parses YAML text as if read from a file named `source_name` (for tests and tools).
 Config loadConfigFromString(const std::string& yaml, const std::string& source_name,
-                            const std::vector<std::string>& overrides = {});
+                            const std::vector<std::string>& overrides = {},
+                            const std::vector<std::string>& beneath = {});
 
 /// The configuration as commented YAML: every key, its value and its unit.
 /// config/default.yaml is exactly writeConfigYaml(Config{}).

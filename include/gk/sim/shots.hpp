@@ -28,7 +28,7 @@ struct Shot {
 /// more noise never changes where the balls go.
 /// Camera k uses FirstCamera + k for its images and FirstPipeline + k for its timing
 /// (sim.timing), so that timing draws never change what a camera sees.
-enum class ShotStream : std::uint64_t { Balls = 0, FirstCamera = 1, FirstPipeline = 128 };
+enum class ShotStream : std::uint64_t { Balls = 0, FirstCamera = 1, FirstPipeline = 0x40 };
 
 /// The generator for one purpose of shot `index` under `seed`.
 inline Rng shotRng(int seed, int index, ShotStream purpose, std::uint64_t sub = 0) {

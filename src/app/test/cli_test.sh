@@ -38,6 +38,19 @@ for key in '"seed": 4' '"shots": 20' '"on_target"' '"saves"' '"save_rate"' '"ban
   check "JSON has $key" grep -q "$key" "$tmp/a.json"
 done
 check "summary table printed" grep -q "1.0-1.5 m/s" "$tmp/out"
+check "sim runs the realistic world by default" grep -q '"preset": "realistic"' "$tmp/a.json"
+
+# sim.preset: --set and a file choose the world; the file's own keys win over its preset.
+"$gk" sim --shots 2 --set sim.preset=ideal --quiet --json "$tmp/ideal.json" >/dev/null 2>&1
+check "--set sim.preset=ideal runs the ideal world" grep -q '"preset": "ideal"' "$tmp/ideal.json"
+printf 'sim:\n  preset: hard\n  shots:\n    speed_max: 3.0\n' >"$tmp/hard.yaml"
+"$gk" config show --config "$tmp/hard.yaml" >"$tmp/hard.out" 2>&1
+check "config show: the file's preset" grep -q "preset: hard" "$tmp/hard.out"
+check "config show: the file's key wins over its preset" grep -q "speed_max: 3.0 " "$tmp/hard.out"
+check "config show: the preset's other keys" grep -q "servo_speed: 0.2 " "$tmp/hard.out"
+"$gk" sim --shots 1 --set sim.preset=kind >/dev/null 2>"$tmp/err"
+check "an unknown preset exits 2" test $? -eq 2
+check "an unknown preset lists the presets" grep -q "ideal, realistic" "$tmp/err"
 
 # config defaults is the committed default.yaml, and loads back.
 "$gk" config defaults >"$tmp/defaults.yaml"

@@ -821,3 +821,17 @@ TEST(ConfigPreset, RelationsSeeThePreset) {
 }
 
 } // namespace gk
+
+namespace gk {
+
+// A command's own defaults lie beneath the file and --set: its preset runs unless they name another.
+TEST(ConfigPreset, CommandDefaultsLieBeneath) {
+  const std::vector<std::string> beneath{"sim.preset=realistic"};
+  EXPECT_EQ(loadConfigFromString("", "test", {}, beneath).sim.preset, SimPreset::Realistic);
+  EXPECT_DOUBLE_EQ(loadConfigFromString("", "test", {}, beneath).camera.latency, 0.085);
+  EXPECT_EQ(loadConfigFromString("sim:\n  preset: hard\n", "test", {}, beneath).sim.preset, SimPreset::Hard);
+  EXPECT_EQ(loadConfigFromString("", "test", {"sim.preset=ideal"}, beneath).sim.preset, SimPreset::Ideal);
+  EXPECT_DOUBLE_EQ(loadConfigFromString("", "test", {"sim.preset=ideal"}, beneath).camera.latency, 0.04);
+}
+
+} // namespace gk
