@@ -122,6 +122,10 @@ struct World::Impl : public b2ContactListener {
   std::vector<b2Body*> ball_bodies;
   std::vector<int> pending_contacts;
   std::vector<bool> rebound_rolling;  ///< Per ball: v_rebound is the rolled-out velocity.
+  std::vector<double> t_hand_off;     ///< Per ball: seconds (world time) its thrower's hand lets go.
+  std::vector<double> hand_heading;   ///< Per ball: radians, frame W, the direction it was thrown.
+  FeltState felt;
+  bool sloped = false;                ///< felt.g_slope is not zero.
   JointAngles q_now{};
   JointAngles q_next{};  ///< Where the arm will be after the next step; equals q_now when it holds still.
 };
@@ -132,6 +136,16 @@ World::World(const SimConfig& sim, const ArmConfig& arm, bool with_keeper)
 World::~World() = default;
 
 int World::addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling_decel) {
+  return addBall(color, p, v, rolling_decel, v, 0.0);  // released rolling, seen at once
+}
+
+void World::setFelt(const FeltState& felt) {
+  impl_->felt = felt;
+  impl_->sloped = felt.g_slope.x() != 0.0 || felt.g_slope.y() != 0.0;
+}
+
+int World::addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling_decel, const Vec2& v_spin,
+                   double hand_time) {
   b2BodyDef def;
   def.type = b2_dynamicBody;
   def.position = toB2(p);
@@ -154,12 +168,14 @@ int World::addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling
   impl_->ball_bodies.push_back(body);
   impl_->pending_contacts.push_back(0);
   impl_->rebound_rolling.push_back(false);
+  impl_->t_hand_off.push_back(t_ + hand_time);
+  impl_->hand_heading.push_back(v.norm() > 0.0 ? std::atan2(v.y(), v.x()) : kPi);
   BallState s;
   s.id = static_cast<int>(balls_.size()) + 1;
   s.color = color;
   s.p = p;
   s.v = v;
-  s.v_spin = v;  // released rolling
+  s.v_spin = v_spin;
   s.rolling_decel = rolling_decel;
   balls_.push_back(s);
   return s.id;
@@ -208,7 +224,14 @@ void World::step(double dt) {
         v -= dir * (a * dt);
         s.v_spin += dir * (2.5 * a * dt);
       }
+      // On a slope gravity's component along the felt acts through the centre: it changes
+      // v and not the spin, and the friction above then works on the slip it makes.
+      if (m.sloped) v += m.felt.g_slope * dt;
     } else {
+      // A rolling ball on a slope: gravity along the felt and the friction that keeps it
+      // rolling give a solid sphere 5/7 of g sin(tilt). Before the rolling resistance, so
+      // a ball at rest stays at rest while that is below rolling_decel.
+      if (m.sloped) v += m.felt.g_slope * (5.0 / 7.0 * dt);
       // Rolling resistance: a constant deceleration against the motion (RoboCup teams'
       // model for golf balls on carpet), applied as a velocity change so it is exact.
       const double speed = v.norm();
@@ -231,6 +254,14 @@ void World::step(double dt) {
     const Vec2 prev = s.p;
     s.p = fromB2(body->GetPosition());
     s.v = fromB2(body->GetLinearVelocity());
+    if (m.felt.seam && (prev.x() - m.felt.seam_x) * (s.p.x() - m.felt.seam_x) < 0.0) {
+      // Crossing the seam: a sideways kick through the centre, so the ball keeps rolling
+      // on its new heading (a push at the contact point alone would be undone by the
+      // slide that follows: it changes v and the spin in proportion 2 : -5).
+      s.v.y() += m.felt.seam_kick;
+      s.v_spin.y() += m.felt.seam_kick;
+      body->SetLinearVelocity(toB2(s.v));
+    }
     if (began > 0) {
       s.p_rebound = s.p;
       s.v_rebound = s.v;  // until it rolls again: then where it really goes
@@ -274,6 +305,35 @@ std::vector<GroundBox> World::armBoxes() const {
   along(p.paddle, m.arm.paddle_offset - 0.5 * m.arm.paddle_thickness,
         {0.5 * m.arm.paddle_thickness, 0.5 * m.arm.paddle_width}, 0.0);
   if (m.base) boxes.push_back({{0.0, 0.0}, 0.0, {m.sim.base_half_length, m.sim.base_half_width}, links_z + h, 0.0});
+  return boxes;
+}
+
+std::vector<GroundBox> World::handBoxes() const {
+  const Impl& m = *impl_;
+  std::vector<GroundBox> boxes;
+  // An adult hand is about 19 cm long and 8.5 cm broad (anthropometric tables); cupped
+  // over a golf ball, fingertips on the felt, it covers some 11 x 9 cm and rises 6.5 cm
+  // (the ball's 4.3 cm and the back of the hand). The forearm, 7 cm across, leaves it
+  // backwards and upwards; as a level box it spans 4-12 cm above the felt over 26 cm [E].
+  constexpr double kHandHalfLength = 0.055, kHandHalfWidth = 0.045, kHandTop = 0.065;
+  constexpr double kArmHalfLength = 0.13, kArmHalfWidth = 0.035, kArmBottom = 0.04, kArmTop = 0.12;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    const BallState& b = balls_[i];
+    if (t_ >= m.t_hand_off[i] || (b.fate != BallFate::Rolling && b.fate != BallFate::Stopped)) continue;
+    const double heading = m.hand_heading[i];
+    const Vec2 back = -unitVector(heading);  // towards the thrower
+    const Vec2 hand = b.p + back * 0.01;     // the palm is a little behind the ball's centre
+    boxes.push_back({hand, heading, {kHandHalfLength, kHandHalfWidth}, kHandTop, 0.0});
+    boxes.push_back({hand + back * (kHandHalfLength + kArmHalfLength), heading, {kArmHalfLength, kArmHalfWidth}, kArmTop,
+                     kArmBottom});
+  }
+  return boxes;
+}
+
+std::vector<GroundBox> World::sceneBoxes() const {
+  std::vector<GroundBox> boxes = armBoxes();
+  const std::vector<GroundBox> hands = handBoxes();
+  boxes.insert(boxes.end(), hands.begin(), hands.end());
   return boxes;
 }
 

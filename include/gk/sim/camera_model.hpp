@@ -16,7 +16,7 @@ namespace gk {
 /// The world as a camera sees it at one instant.
 struct Scene {
   const std::vector<BallState>* balls = nullptr; ///< Balls in play (fate Rolling or Stopped are on the felt).
-  std::vector<GroundBox> arm;                    ///< Arm links, paddle and base.
+  std::vector<GroundBox> arm;                    ///< Arm links, paddle and base, and throwers' hands (World::sceneBoxes).
   double ball_radius = 0.02135;                  ///< Metres.
 };
 

@@ -22,6 +22,16 @@ struct GroundBox {
   double z_min = 0.0;   ///< Underside, metres above the felt.
 };
 
+/// The felt of one shot: its slope and its seam (sim.ball.felt_tilt_max_deg, seam_*).
+struct FeltState {
+  /// m/s^2, frame W: g sin(tilt) towards downhill. A sliding ball gets all of it, a
+  /// rolling one 5/7 of it (a solid sphere rolling down a slope).
+  Vec2 g_slope{0.0, 0.0};
+  bool seam = false;        ///< Whether there is a seam.
+  double seam_x = 0.0;      ///< Metres, frame W: the seam is the line x = seam_x.
+  double seam_kick = 0.0;   ///< m/s: the change of v_y (and of the spin's) as a ball crosses it.
+};
+
 enum class BallFate {
   Rolling,   ///< Still in play.
   Stopped,   ///< Came to rest in front of the goal line.
@@ -57,8 +67,15 @@ public:
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Puts a ball in play at p (metres) with velocity v (m/s). Returns its id.
+  /// Puts a ball in play at p (metres) with velocity v (m/s), rolling. Returns its id.
   int addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling_decel);
+  /// A thrown ball: released with the spin velocity v_spin (m/s; v_spin != v slides), and
+  /// covered by the thrower's hand for hand_time seconds (handBoxes).
+  int addBall(BallColor color, const Vec2& p, const Vec2& v, double rolling_decel, const Vec2& v_spin,
+              double hand_time);
+
+  /// The felt's slope and seam from now on; flat and seamless until called.
+  void setFelt(const FeltState& felt);
 
   /// Places the arm at q now (no motion); call before the first step.
   void placeArm(const JointAngles& q);
@@ -73,6 +90,12 @@ public:
   bool allSettled() const;
   /// The arm's parts (links, paddle, base) as boxes on the ground, for camera occlusion.
   std::vector<GroundBox> armBoxes() const;
+  /// The throwers' hands still on balls (hand_time not over): per ball a box around it
+  /// (palm and fingers) and the forearm behind it, moving with the ball. They hide the
+  /// ball from the cameras and do not collide.
+  std::vector<GroundBox> handBoxes() const;
+  /// What can hide a ball from a camera: armBoxes() then handBoxes().
+  std::vector<GroundBox> sceneBoxes() const;
   double time() const { return t_; }
 
 private:

@@ -132,4 +132,30 @@ TEST(DetectionCamera, MissProbability) {
   EXPECT_NEAR(seen / 5000.0, 0.8, 0.02);
 }
 
+// A thrown ball under its thrower's hand is not detected; once the hand lets go it is.
+TEST(DetectionCamera, HiddenByHandUntilItLetsGo) {
+  auto cam = perfectCamera();
+  World w(SimConfig{}, ArmConfig{}, false);
+  w.addBall(BallColor::Orange, {1.5, 0.1}, {-2.0, 0.0}, 0.3, Vec2(-2.0, 0.0), 0.1);
+  int frames_under_hand = 0, seen_under_hand = 0, frames_after = 0, seen_after = 0;
+  for (int i = 1; i <= 200; ++i) {
+    w.step(0.001);
+    if (i % 10 != 0) continue;
+    const Scene scene{&w.balls(), w.sceneBoxes(), 0.02135};
+    const int n = static_cast<int>(cam.capture(scene, w.time(), i).balls.size());
+    if (!w.handBoxes().empty()) {
+      ++frames_under_hand;
+      seen_under_hand += n;
+      EXPECT_LT(cam.visibleFraction(scene, 0), 0.5) << "t " << w.time();
+    } else {
+      ++frames_after;
+      seen_after += n;
+    }
+  }
+  EXPECT_GE(frames_under_hand, 9);  // t = 0.01 ... 0.09 s at least
+  EXPECT_EQ(seen_under_hand, 0);
+  EXPECT_GE(frames_after, 10);
+  EXPECT_EQ(seen_after, frames_after);
+}
+
 } // namespace gk

@@ -98,6 +98,20 @@ TEST(RgbdCamera, Deterministic) {
   }
 }
 
+// The rendered D435 and the real detector do not find a ball under its thrower's hand,
+// and find it once the hand has let go.
+TEST(RgbdCamera, BallUnderHandIsNotDetected) {
+  RgbdCamera cam(CameraConfig{}, VisionConfig{}, SimConfig{}, Rng(5));
+  World w(SimConfig{}, ArmConfig{}, false);
+  w.addBall(BallColor::Orange, {1.5, 0.1}, {-2.0, 0.0}, 0.3, Vec2(-2.0, 0.0), 0.1);
+  for (int i = 0; i < 50; ++i) w.step(0.001);
+  ASSERT_FALSE(w.handBoxes().empty());
+  EXPECT_TRUE(cam.capture(Scene{&w.balls(), w.sceneBoxes(), 0.02135}, w.time(), 0).balls.empty());
+  for (int i = 50; i < 150; ++i) w.step(0.001);
+  ASSERT_TRUE(w.handBoxes().empty());
+  EXPECT_EQ(cam.capture(Scene{&w.balls(), w.sceneBoxes(), 0.02135}, w.time(), 1).balls.size(), 1u);
+}
+
 } // namespace
 } // namespace gk
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace gk {
 namespace {
 
@@ -143,6 +145,108 @@ TEST(World, ArmBoxesFollowKinematics) {
   EXPECT_NEAR(boxes[1].center.y(), 0.15, 1e-12);
   World none(SimConfig{}, ArmConfig{}, false);
   EXPECT_TRUE(none.armBoxes().empty());
+}
+
+// A ball thrown with half the spin its speed needs (slip 0.5) first slides, losing speed at
+// sliding_decel, until spin and speed agree at (1 - 2 slip / 7) v0 after slip v0 / (7/2 a);
+// from then on it rolls, losing only rolling_decel.
+TEST(World, SlidReleaseDeceleratesFasterThenRolls) {
+  SimConfig sim;
+  World w(sim, ArmConfig{}, false);
+  const double v0 = 3.0, slip = 0.5, a_roll = 0.3, a_slide = sim.ball.sliding_decel;
+  w.addBall(BallColor::Orange, {3.0, 0.0}, {-v0, 0.0}, a_roll, Vec2(-(1.0 - slip) * v0, 0.0), 0.0);
+  const BallState& b = w.balls()[0];
+  for (int i = 0; i < 50; ++i) w.step(0.001);
+  EXPECT_NEAR(b.v.norm(), v0 - a_slide * 0.05, 1e-3) << "sliding";
+  EXPECT_GT((b.v - b.v_spin).norm(), 0.5);
+  const double t_slide = slip * v0 / (3.5 * a_slide);
+  const double v_roll = v0 * (1.0 - 2.0 * slip / 7.0);
+  for (int i = 50; i < 300; ++i) w.step(0.001);
+  EXPECT_LT((b.v - b.v_spin).norm(), 1e-6) << "rolling again (v passes through Box2D's floats)";
+  EXPECT_NEAR(b.v.norm(), v_roll - a_roll * (0.3 - t_slide), 2e-3);
+}
+
+// On a felt tilted 1 degree across the path a rolling ball (no resistance) drifts downhill
+// by (5/7) g sin(tilt) t^2 / 2 while it keeps its speed along the path.
+TEST(World, SlopeCurvesPathByPredictedAmount) {
+  World w(SimConfig{}, ArmConfig{}, false);
+  FeltState felt;
+  const double g_s = 9.81 * std::sin(degToRad(1.0));
+  felt.g_slope = {0.0, g_s};
+  w.setFelt(felt);
+  w.addBall(BallColor::Orange, {3.0, 0.0}, {-2.0, 0.0}, 0.0);
+  for (int i = 0; i < 1000; ++i) w.step(0.001);
+  const BallState& b = w.balls()[0];
+  EXPECT_NEAR(b.p.y(), 0.5 * (5.0 / 7.0) * g_s * 1.0, 2e-4);  // 61 mm
+  EXPECT_NEAR(b.p.x(), 1.0, 1e-3);
+  EXPECT_NEAR(b.v.y(), (5.0 / 7.0) * g_s, 1e-6);
+  EXPECT_LT((b.v - b.v_spin).norm(), 1e-6);
+}
+
+// A ball at rest stays at rest on a gentle slope: 5/7 g sin(1 deg) = 0.12 m/s^2 is less than
+// its rolling resistance.
+TEST(World, RestingBallStaysOnGentleSlope) {
+  World w(SimConfig{}, ArmConfig{}, false);
+  FeltState felt;
+  felt.g_slope = {9.81 * std::sin(degToRad(1.0)), 0.0};
+  w.setFelt(felt);
+  w.addBall(BallColor::Green, {1.0, 0.3}, {0.0, 0.0}, 0.25);
+  for (int i = 0; i < 2000; ++i) w.step(0.001);
+  EXPECT_EQ(w.balls()[0].p, Vec2(1.0, 0.3));
+  EXPECT_EQ(w.balls()[0].fate, BallFate::Stopped);
+}
+
+// Crossing the seam changes the ball's sideways velocity by the kick, once, and it keeps rolling.
+TEST(World, SeamKicksSideways) {
+  World w(SimConfig{}, ArmConfig{}, false);
+  FeltState felt;
+  felt.seam = true;
+  felt.seam_x = 1.5;
+  felt.seam_kick = 0.05;
+  w.setFelt(felt);
+  w.addBall(BallColor::Orange, {2.0, 0.0}, {-2.0, 0.0}, 0.0);
+  const BallState& b = w.balls()[0];
+  for (int i = 0; i < 200; ++i) w.step(0.001);  // at x = 1.6
+  EXPECT_EQ(b.v.y(), 0.0);
+  for (int i = 0; i < 200; ++i) w.step(0.001);  // at x = 1.2
+  EXPECT_NEAR(b.v.y(), 0.05, 1e-6);
+  EXPECT_NEAR(b.v.x(), -2.0, 1e-6);
+  EXPECT_LT((b.v - b.v_spin).norm(), 1e-6);
+  EXPECT_NEAR(b.p.y(), 0.05 * 0.15, 1e-3);  // crossed 0.25 s after release
+}
+
+// The thrower's hand is two boxes over and behind the ball that follow it until hand_time, then go.
+TEST(World, HandFollowsBallUntilItLetsGo) {
+  World w(SimConfig{}, ArmConfig{}, true);
+  w.placeArm({0.0, 0.0, 0.0});
+  w.addBall(BallColor::Orange, {2.0, 0.0}, {-2.0, 0.0}, 0.0, Vec2(-2.0, 0.0), 0.1);
+  ASSERT_EQ(w.handBoxes().size(), 2u);
+  for (int i = 0; i < 50; ++i) w.step(0.001);
+  const auto hands = w.handBoxes();
+  ASSERT_EQ(hands.size(), 2u);
+  EXPECT_NEAR(hands[0].center.x(), w.balls()[0].p.x() + 0.01, 1e-9);  // the palm, just behind the centre
+  EXPECT_GT(hands[1].center.x(), hands[0].center.x());                // the forearm, behind it
+  EXPECT_EQ(w.sceneBoxes().size(), w.armBoxes().size() + 2);
+  for (int i = 50; i < 101; ++i) w.step(0.001);
+  EXPECT_TRUE(w.handBoxes().empty());
+  EXPECT_EQ(w.sceneBoxes().size(), w.armBoxes().size());
+}
+
+// A ball lying on the felt does not move until a rolling ball hits it; then it rolls on.
+TEST(World, LyingBallStillUntilHit) {
+  World w(SimConfig{}, ArmConfig{}, false);
+  w.addBall(BallColor::Green, {1.0, 0.0}, {0.0, 0.0}, 0.3);
+  w.addBall(BallColor::Orange, {2.0, 0.0}, {-2.0, 0.0}, 0.3);
+  const BallState& lying = w.balls()[0];
+  const BallState& thrown = w.balls()[1];
+  int steps = 0;
+  while (thrown.p.x() - lying.p.x() > 0.05 && steps++ < 2000) {
+    w.step(0.001);
+    ASSERT_EQ(lying.p, Vec2(1.0, 0.0)) << "step " << steps;
+  }
+  for (int i = 0; i < 100; ++i) w.step(0.001);
+  EXPECT_LT(lying.p.x(), 0.95);
+  EXPECT_LT(lying.v.x(), -1.0);
 }
 
 } // namespace gk
