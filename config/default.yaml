@@ -263,6 +263,10 @@ sim:
     restitution_ball: 0.85  # restitution, ball on ball
     restitution_arm: 0.6  # restitution, ball on arm and base
     friction: 0.1  # friction coefficient at contacts
+    felt_tilt_max_deg: 0.0  # deg, felt tilt per shot uniform 0..this, downhill heading uniform (curved paths); 0 = flat
+    seam_kick_max: 0.0  # m/s, sideways velocity change where a ball crosses the seam, per shot uniform -this..this; 0 = no seam
+    seam_x_min: 0.5  # m, world x of the seam across the pitch, lower end
+    seam_x_max: 2.0  # m, world x of the seam across the pitch, upper end
 
   # how balls are rolled
   shots:
@@ -271,9 +275,18 @@ sim:
     speed_min: 1.0  # m/s, initial speed, lower end
     speed_max: 4.0  # m/s, initial speed, upper end
     goal_half_width: 0.175  # m, half width of the goal mouth
-    balls_per_shot: 1  # balls rolled in one shot
+    balls_per_shot_min: 1  # balls thrown in one shot, lower end
+    balls_per_shot_max: 1  # balls thrown in one shot, upper end
     release_spread: 0.3  # s, spread of release times in one shot
     max_duration: 10.0  # s, a shot ends after this
+    release_slip_min: 0.0  # slip at release, lower end: spin velocity (1 - slip) v0; 0 = rolling, 1 = no spin
+    release_slip_max: 0.0  # slip at release, upper end
+    hand_time_min: 0.0  # s after release the hand hides the ball, lower end
+    hand_time_max: 0.0  # s after release the hand hides the ball, upper end
+    lying_balls_min: 0  # balls lying still on the felt at a shot's start, lower end
+    lying_balls_max: 0  # balls lying still on the felt at a shot's start, upper end
+    lying_distance_min: 0.4  # m from the arm base, nearest lying ball
+    lying_distance_max: 2.5  # m from the arm base, farthest lying ball
 
   # detection-level camera model
   camera_model:

@@ -853,10 +853,26 @@ void checkRelations(const Config& c) {
 
   const BallConfig& b = c.sim.ball;
   checkMinMax(b.rolling_decel_min, b.rolling_decel_max, "sim.ball.rolling_decel_min", "sim.ball.rolling_decel_max");
+  checkMinMax(b.seam_x_min, b.seam_x_max, "sim.ball.seam_x_min", "sim.ball.seam_x_max");
   const ShotConfig& s = c.sim.shots;
   checkMinMax(s.release_distance_min, s.release_distance_max, "sim.shots.release_distance_min",
               "sim.shots.release_distance_max");
   checkMinMax(s.speed_min, s.speed_max, "sim.shots.speed_min", "sim.shots.speed_max");
+  checkMinMax(s.balls_per_shot_min, s.balls_per_shot_max, "sim.shots.balls_per_shot_min",
+              "sim.shots.balls_per_shot_max");
+  checkMinMax(s.release_slip_min, s.release_slip_max, "sim.shots.release_slip_min", "sim.shots.release_slip_max");
+  checkMinMax(s.hand_time_min, s.hand_time_max, "sim.shots.hand_time_min", "sim.shots.hand_time_max");
+  checkMinMax(s.lying_balls_min, s.lying_balls_max, "sim.shots.lying_balls_min", "sim.shots.lying_balls_max");
+  checkMinMax(s.lying_distance_min, s.lying_distance_max, "sim.shots.lying_distance_min",
+              "sim.shots.lying_distance_max");
+  // A ball placed where the arm can sweep would start inside the paddle or a link.
+  const double arm_sweep = c.arm.upper_length + c.arm.fore_length + c.arm.paddle_offset + 0.5 * c.arm.paddle_width;
+  if (s.lying_balls_max > 0 && !(s.lying_distance_min > arm_sweep + b.radius)) {
+    violated({"sim.shots.lying_distance_min", "arm.upper_length", "arm.fore_length"},
+             shortest(s.lying_distance_min) + " m is within the arm's sweep (" + shortest(arm_sweep + b.radius) +
+                 " m: arm.upper_length + fore_length + paddle_offset + half paddle_width + sim.ball.radius); a lying "
+                 "ball would start inside the arm");
+  }
 
   // The detector tells balls apart by colour, so the colours are a set drawn
   // from the ones it knows, and a shot cannot roll more balls than there are colours.
@@ -875,9 +891,9 @@ void checkRelations(const Config& c) {
       violated({"sim.colors"}, "repeats \"" + colors[i] + "\"; each ball needs its own colour", item);
     }
   }
-  if (static_cast<std::size_t>(s.balls_per_shot) > colors.size()) {
-    violated({"sim.shots.balls_per_shot", "sim.colors"},
-             std::to_string(s.balls_per_shot) + " exceeds the number of sim.colors (" + std::to_string(colors.size()) +
+  if (static_cast<std::size_t>(s.balls_per_shot_max) > colors.size()) {
+    violated({"sim.shots.balls_per_shot_max", "sim.colors"},
+             std::to_string(s.balls_per_shot_max) + " exceeds the number of sim.colors (" + std::to_string(colors.size()) +
                  "); each ball of a shot has its own colour");
   }
 }

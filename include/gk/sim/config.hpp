@@ -21,6 +21,16 @@ struct BallConfig {
   double restitution_ball = 0.85;     ///< Coefficient of restitution, ball on ball.
   double restitution_arm = 0.6;       ///< Coefficient of restitution, ball on paddle, links and base.
   double friction = 0.1;              ///< Coulomb friction coefficient at contacts.
+  /// Degrees: the felt's tilt, drawn per shot uniform in 0..this, its downhill heading
+  /// uniform. A rolling ball accelerates downhill at 5/7 g sin(tilt) (a sliding one at
+  /// g sin(tilt)), so its path curves. 0 = flat (docs/physics.md).
+  double felt_tilt_max_deg = 0.0;
+  /// m/s: a seam across the pitch (a line x = const, drawn per shot in seam_x_min..max)
+  /// gives a ball crossing it a sideways (y) velocity change drawn per shot uniform in
+  /// -this..this, the same for every crossing. 0 = no seam.
+  double seam_kick_max = 0.0;
+  double seam_x_min = 0.5;  ///< Metres, frame W: nearest place of the seam.
+  double seam_x_max = 2.0;  ///< Metres, frame W: farthest place of the seam.
 
   template <class V>
   void visit(V& v) {
@@ -32,6 +42,12 @@ struct BallConfig {
     v.value("restitution_ball", restitution_ball, Range{0.0, 1.0}, "restitution, ball on ball");
     v.value("restitution_arm", restitution_arm, Range{0.0, 1.0}, "restitution, ball on arm and base");
     v.value("friction", friction, Range{0.0, 2.0}, "friction coefficient at contacts");
+    v.value("felt_tilt_max_deg", felt_tilt_max_deg, Range{0.0, 5.0},
+            "deg, felt tilt per shot uniform 0..this, downhill heading uniform (curved paths); 0 = flat");
+    v.value("seam_kick_max", seam_kick_max, Range{0.0, 1.0},
+            "m/s, sideways velocity change where a ball crosses the seam, per shot uniform -this..this; 0 = no seam");
+    v.value("seam_x_min", seam_x_min, Range{0.0, 20.0}, "m, world x of the seam across the pitch, lower end");
+    v.value("seam_x_max", seam_x_max, Range{0.0, 20.0}, "m, world x of the seam across the pitch, upper end");
   }
 };
 
@@ -42,9 +58,30 @@ struct ShotConfig {
   double speed_min = 1.0;             ///< m/s, initial speed, uniform.
   double speed_max = 4.0;             ///< m/s.
   double goal_half_width = 0.175;     ///< Metres: the goal mouth is x = 0, |y| <= this.
-  int balls_per_shot = 1;             ///< Balls rolled together (each a different colour, up to 3).
-  double release_spread = 0.3;        ///< Seconds between the first and last release of one shot.
+  /// Balls thrown in one shot, drawn per shot uniform in min..max (each a different
+  /// colour, so at most the number of sim.colors, and up to 3): several people throwing.
+  int balls_per_shot_min = 1;
+  int balls_per_shot_max = 1;
+  /// Seconds: the first ball leaves at the shot's start, each other one uniform in
+  /// 0..this after it (an audience throwing together spreads over about a second).
+  double release_spread = 0.3;
   double max_duration = 10.0;         ///< Seconds after which a shot ends, balls still rolling or not.
+  /// Slip at release, per ball uniform in min..max: the ball leaves the hand with the
+  /// velocity v0 and the spin velocity (1 - slip) v0, so it slides (sim.ball.sliding_decel)
+  /// until it rolls at (1 - 2 slip / 7) v0. 0 = released rolling, 1 = no spin at all.
+  double release_slip_min = 0.0;
+  double release_slip_max = 0.0;
+  /// Seconds after release during which the thrower's hand still covers the ball (a box
+  /// around it and the forearm behind, moving with it), per ball uniform in min..max: no
+  /// camera sees it then. 0 = seen from its first frame.
+  double hand_time_min = 0.0;
+  double hand_time_max = 0.0;
+  /// Balls left lying still on the felt when the shot starts, uniform in min..max: not
+  /// thrown, not scored, they roll only when something hits them.
+  int lying_balls_min = 0;
+  int lying_balls_max = 0;
+  double lying_distance_min = 0.4;  ///< Metres from the arm base: nearest a lying ball lies.
+  double lying_distance_max = 2.5;  ///< Metres from the arm base: farthest a lying ball lies.
 
   template <class V>
   void visit(V& v) {
@@ -53,9 +90,19 @@ struct ShotConfig {
     v.value("speed_min", speed_min, Range{0.01, 20.0}, "m/s, initial speed, lower end");
     v.value("speed_max", speed_max, Range{0.01, 20.0}, "m/s, initial speed, upper end");
     v.value("goal_half_width", goal_half_width, Range{0.01, 5.0}, "m, half width of the goal mouth");
-    v.value("balls_per_shot", balls_per_shot, Range{1, 3}, "balls rolled in one shot");
+    v.value("balls_per_shot_min", balls_per_shot_min, Range{1, 3}, "balls thrown in one shot, lower end");
+    v.value("balls_per_shot_max", balls_per_shot_max, Range{1, 3}, "balls thrown in one shot, upper end");
     v.value("release_spread", release_spread, Range{0.0, 5.0}, "s, spread of release times in one shot");
     v.value("max_duration", max_duration, Range{0.5, 120.0}, "s, a shot ends after this");
+    v.value("release_slip_min", release_slip_min, Range{0.0, 2.0},
+            "slip at release, lower end: spin velocity (1 - slip) v0; 0 = rolling, 1 = no spin");
+    v.value("release_slip_max", release_slip_max, Range{0.0, 2.0}, "slip at release, upper end");
+    v.value("hand_time_min", hand_time_min, Range{0.0, 1.0}, "s after release the hand hides the ball, lower end");
+    v.value("hand_time_max", hand_time_max, Range{0.0, 1.0}, "s after release the hand hides the ball, upper end");
+    v.value("lying_balls_min", lying_balls_min, Range{0, 10}, "balls lying still on the felt at a shot's start, lower end");
+    v.value("lying_balls_max", lying_balls_max, Range{0, 10}, "balls lying still on the felt at a shot's start, upper end");
+    v.value("lying_distance_min", lying_distance_min, Range{0.1, 20.0}, "m from the arm base, nearest lying ball");
+    v.value("lying_distance_max", lying_distance_max, Range{0.1, 20.0}, "m from the arm base, farthest lying ball");
   }
 };
 

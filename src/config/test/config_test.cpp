@@ -147,8 +147,8 @@ TEST(Config, OutOfRangeDoubleNamesFileLineColumnAndKey) {
 
 // Integers have ranges too, reported the same way.
 TEST(Config, OutOfRangeIntIsRejected) {
-  EXPECT_TRUE(failsWith("sim:\n  shots:\n    balls_per_shot: 4\n",
-                        {"my.yaml:3:21", "sim.shots.balls_per_shot", "4 is out of range [1, 3]"}));
+  EXPECT_TRUE(failsWith("sim:\n  shots:\n    balls_per_shot_max: 4\n",
+                        {"my.yaml:3:25", "sim.shots.balls_per_shot_max", "4 is out of range [1, 3]"}));
   EXPECT_TRUE(failsWith("sim:\n  seed: 99999999999999999999\n", {"my.yaml:2:9", "sim.seed", "out of range"}));
 }
 
@@ -627,6 +627,12 @@ TEST(Config, InconsistentPairsAreRejected) {
       {"sim.ball.rolling_decel_min=0.5", "sim.ball.rolling_decel_min", "sim.ball.rolling_decel_max"},
       {"sim.shots.release_distance_min=3", "sim.shots.release_distance_min", "sim.shots.release_distance_max"},
       {"sim.shots.speed_min=5", "sim.shots.speed_min", "sim.shots.speed_max"},
+      {"sim.shots.balls_per_shot_min=2", "sim.shots.balls_per_shot_min", "sim.shots.balls_per_shot_max"},
+      {"sim.shots.release_slip_min=0.5", "sim.shots.release_slip_min", "sim.shots.release_slip_max"},
+      {"sim.shots.hand_time_min=0.1", "sim.shots.hand_time_min", "sim.shots.hand_time_max"},
+      {"sim.shots.lying_balls_min=1", "sim.shots.lying_balls_min", "sim.shots.lying_balls_max"},
+      {"sim.shots.lying_distance_min=3", "sim.shots.lying_distance_min", "sim.shots.lying_distance_max"},
+      {"sim.ball.seam_x_min=3", "sim.ball.seam_x_min", "sim.ball.seam_x_max"},
       {"vision.volume.x_min=4", "vision.volume.x_min", "vision.volume.x_max"},
       {"vision.volume.y_max=-2", "vision.volume.y_min", "vision.volume.y_max"},
       {"vision.volume.z_min=0.2", "vision.volume.z_min", "vision.volume.z_max"},
@@ -682,9 +688,18 @@ TEST(Config, BadColoursAreRejected) {
   EXPECT_TRUE(failsWith("sim:\n  colors: [orange, red]\n",
                         {"my.yaml:2:11", "sim.colors[1]", "\"red\"", "green, blue, orange"}));
   EXPECT_TRUE(failsWith("sim:\n  colors: [green, green]\n", {"my.yaml:2:11", "sim.colors[1]", "repeats \"green\""}));
-  EXPECT_TRUE(failsWith("sim:\n  colors: [green, blue]\n  shots:\n    balls_per_shot: 3\n",
-                        {"my.yaml:4:21", "sim.shots.balls_per_shot", "sim.colors", "my.yaml:2:11"}));
-  EXPECT_NO_THROW(loadConfig("", {"sim.shots.balls_per_shot=3"}));
+  EXPECT_TRUE(failsWith("sim:\n  colors: [green, blue]\n  shots:\n    balls_per_shot_max: 3\n",
+                        {"my.yaml:4:25", "sim.shots.balls_per_shot_max", "sim.colors", "my.yaml:2:11"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.balls_per_shot_min=3", "sim.shots.balls_per_shot_max=3"}));
+}
+
+// Lying balls must lie beyond the arm's sweep, or one would start inside the paddle; the
+// rule applies only when there are lying balls.
+TEST(Config, LyingBallsInsideArmSweepAreRejected) {
+  EXPECT_TRUE(failsWith("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=0.2"},
+                        {"sim.shots.lying_distance_min", "within the arm's sweep"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_distance_min=0.2"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=2"}));
 }
 
 // validate() on its own checks a struct built in code, with key paths in the message.
