@@ -62,7 +62,8 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     return kExitUsage;
   }
   const int n = options.shots;
-  std::array<Scoreboard, 3> boards;
+  const double v_max = config.sim.shots.speed_max;
+  std::array<Scoreboard, 3> boards{Scoreboard(v_max), Scoreboard(v_max), Scoreboard(v_max)};
   std::array<double, 3> seconds{};
   std::vector<PredictionTrace> traces;
   try {

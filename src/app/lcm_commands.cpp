@@ -420,7 +420,7 @@ int runSimLcm(const SimOptions& options, const Config& c) {
                server->servoPort(), SimServer::kServoBaud,
                msg::kArmStatusChannel, link.empty() ? server->servoPort() : link.string());
   int rc = kExitOk;
-  Scoreboard board;
+  Scoreboard board(config.sim.shots.speed_max);
   if (!server->waitForArm(options.wait_arm, stopRequested())) {
     spdlog::error("no arm status on {}{}: nothing to play against", msg::kArmStatusChannel,
                   stopRequested() ? "" : fmt::format(" within --wait-arm {} s", options.wait_arm));

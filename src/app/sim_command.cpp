@@ -91,7 +91,7 @@ int runSim(const SimOptions& options) {
 
   const bool progress = isatty(STDERR_FILENO) != 0;
   const auto started = std::chrono::steady_clock::now();
-  Scoreboard board;
+  Scoreboard board(config.sim.shots.speed_max);
   for (int i = 0; i < n; ++i) {
     std::unique_lock lock(mutex);
     ready.wait(lock, [&] { return results[static_cast<std::size_t>(i)].has_value() || !failure.empty(); });

@@ -117,6 +117,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     });
   };
   World world(c.sim, c.arm, true);
+  prepareWorld(world, shot);
 
   std::vector<const CameraConfig*> configs{&c.camera};
   for (const CameraConfig& extra : c.extra_cameras) configs.push_back(&extra);
@@ -183,7 +184,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     }
     while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
       const BallRelease& b = shot.balls[released];
-      world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
+      throwBall(world, b);
       ++released;
     }
     while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + 1e-9) {
@@ -205,11 +206,11 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
       cam.t_next += cam.period;
       const std::int64_t n = cam.frame_number++;
       if (cam.worker) {
-        if (!cam.worker->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t0_epoch + t, n))
+        if (!cam.worker->submit(world.balls(), world.sceneBoxes(), c.sim.ball.radius, t0_epoch + t, n))
           ++stats_.frames_dropped;
         continue;
       }
-      const Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
+      const Scene scene{&world.balls(), world.sceneBoxes(), c.sim.ball.radius};
       const auto key = std::tuple{t + cam.config->latency, k, n};
       {
         DetectionFrame frame = cam.model->capture(scene, t0_epoch + t, n);
@@ -221,6 +222,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
   }
   result.stats.duration = std::max(0.0, t);
   result.balls = scoreShot(c, shot, unguarded, world);
+  result.lying = lyingOutcomes(shot, world);
   return result;
 }
 

@@ -88,7 +88,7 @@ void releaseDue(World& world, const Shot& shot, std::size_t& released, double t,
                 std::optional<Pose2>* target = nullptr) {
   while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
     const BallRelease& b = shot.balls[released];
-    const int id = world.addBall(b.color, b.p0, b.v0, b.rolling_decel);
+    const int id = throwBall(world, b);
     ++released;
     if (!planner) continue;
     const Plan plan = planner->onTruth(BallTruth{id, b.color, RollingBall{t, b.p0, b.v0, b.rolling_decel}}, t);
@@ -98,8 +98,18 @@ void releaseDue(World& world, const Shot& shot, std::size_t& released, double t,
 
 } // namespace
 
+void prepareWorld(World& world, const Shot& shot) {
+  world.setFelt(shot.felt);
+  for (const LyingBall& l : shot.lying) world.addBall(l.color, l.p, Vec2(0.0, 0.0), l.rolling_decel);
+}
+
+int throwBall(World& world, const BallRelease& b) {
+  return world.addBall(b.color, b.p0, b.v0, b.rolling_decel, b.v_spin0(), b.hand_time);
+}
+
 std::vector<BallFate> runUnguarded(const Config& config, const Shot& shot) {
   World world(config.sim, config.arm, false);
+  prepareWorld(world, shot);
   Clock clock{config.sim.physics_dt};
   std::size_t released = 0;
   while (clock.now() < config.sim.shots.max_duration) {
@@ -109,21 +119,34 @@ std::vector<BallFate> runUnguarded(const Config& config, const Shot& shot) {
     if (released == shot.balls.size() && world.allSettled()) break;
   }
   std::vector<BallFate> fates;
-  for (const BallState& b : world.balls()) fates.push_back(b.fate);
+  for (std::size_t i = shot.lying.size(); i < world.balls().size(); ++i) fates.push_back(world.balls()[i].fate);
   fates.resize(shot.balls.size(), BallFate::Rolling);
   return fates;
+}
+
+std::vector<LyingOutcome> lyingOutcomes(const Shot& shot, const World& world) {
+  std::vector<LyingOutcome> result;
+  for (std::size_t k = 0; k < shot.lying.size(); ++k) {
+    LyingOutcome o;
+    o.ball = shot.lying[k];
+    o.fate = world.balls()[k].fate;
+    o.p_final = world.balls()[k].p;
+    result.push_back(o);
+  }
+  return result;
 }
 
 std::vector<BallOutcome> scoreShot(const Config& c, const Shot& shot, const std::vector<BallFate>& unguarded,
                                    const World& world) {
   std::vector<BallOutcome> result;
+  const std::size_t first = shot.lying.size();  // the world's balls before it lay on the pitch
   for (std::size_t i = 0; i < shot.balls.size(); ++i) {
     BallOutcome o;
     o.release = shot.balls[i];
     o.fate_unguarded = unguarded[i];
     o.on_target = unguarded[i] == BallFate::Goal;
-    if (i < world.balls().size()) {
-      const BallState& b = world.balls()[i];
+    if (first + i < world.balls().size()) {
+      const BallState& b = world.balls()[first + i];
       o.fate = b.fate;
       o.arm_contacts = b.arm_contacts;
       o.p_final = b.p;
@@ -180,6 +203,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   const std::vector<BallFate> unguarded = runUnguarded(c, shot);
 
   World world(c.sim, c.arm, true);
+  prepareWorld(world, shot);
   const std::unique_ptr<SimulatedServoBus> bus_ptr = makeServoBus(c);
   SimulatedServoBus& bus = *bus_ptr;
   ArmController controller(c.arm, bus);
@@ -252,17 +276,18 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
       if (!due) continue;
       const std::int64_t n = *due;
       if (real_time) {
-        if (!workers[k]->submit(world.balls(), world.armBoxes(), c.sim.ball.radius, t_after, n))
+        if (!workers[k]->submit(world.balls(), world.sceneBoxes(), c.sim.ball.radius, t_after, n))
           ++result.stats.frames_dropped;
         continue;
       }
-      Scene scene{&world.balls(), world.armBoxes(), c.sim.ball.radius};
+      Scene scene{&world.balls(), world.sceneBoxes(), c.sim.ball.radius};
       in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
     }
     if (released == shot.balls.size() && world.allSettled()) break;
   }
   result.stats.duration = clock.now();
   result.balls = scoreShot(c, shot, unguarded, world);
+  result.lying = lyingOutcomes(shot, world);
   return result;
 }
 
@@ -277,6 +302,8 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
   trace.release = shot.balls.front();
   const BallColor color = trace.release.color;
   World world(c.sim, c.arm, false);
+  prepareWorld(world, shot);
+  const std::size_t first = shot.lying.size();  // world ball of the shot's first thrown ball
   std::vector<CameraSlot> cameras = makeCameras(c, index);
   Tracker seed(c.planner.tracker);
   KalmanTracker kalman(c.planner.tracker, c.planner.filter);
@@ -312,11 +339,11 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       trace.samples.push_back(sample);
       in_flight.erase(in_flight.begin());
     }
-    const Vec2 before = world.balls().empty() ? Vec2(0.0, 0.0) : world.balls().front().p;
+    const Vec2 before = world.balls().size() <= first ? Vec2(0.0, 0.0) : world.balls()[first].p;
     world.step(clock.dt);
     ++clock.step;
-    if (!trace.crossed && !world.balls().empty()) {
-      const BallState& b = world.balls().front();
+    if (!trace.crossed && world.balls().size() > first) {
+      const BallState& b = world.balls()[first];
       if ((b.fate == BallFate::Goal || b.fate == BallFate::Wide) && before.x() > 0.0) {
         const double f = before.x() / (before.x() - b.p.x());
         trace.crossed = true;
@@ -330,7 +357,7 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       const std::optional<std::int64_t> due = dueExposure(cam, t_after);
       if (!due) continue;
       const std::int64_t n = *due;
-      Scene scene{&world.balls(), {}, c.sim.ball.radius};
+      Scene scene{&world.balls(), world.handBoxes(), c.sim.ball.radius};
       in_flight.emplace(std::tuple{t_after + cam.camera->config().latency, k, n}, cam.camera->capture(scene, t_after, n));
     }
     if (trace.crossed || (released == shot.balls.size() && world.allSettled())) break;

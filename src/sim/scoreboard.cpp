@@ -25,12 +25,19 @@ std::string_view toString(BallFate f) {
   return "unknown";
 }
 
-Scoreboard::Scoreboard() {
-  // The bands of the issue tracker's acceptance tests: 1-1.5, 1.5-2, 2-3, 3-4 m/s.
+Scoreboard::Scoreboard(double speed_max) {
+  // The bands of the issue tracker's acceptance tests: 1-1.5, 1.5-2, 2-3, 3-4 m/s; faster
+  // throws (up to 6 m/s, issue 15) get a band per m/s.
   for (const auto& [lo, hi] : {std::pair{1.0, 1.5}, {1.5, 2.0}, {2.0, 3.0}, {3.0, 4.0}}) {
     BandScore b;
     b.min_speed = lo;
     b.max_speed = hi;
+    bands_.push_back(b);
+  }
+  while (bands_.back().max_speed < speed_max - 1e-9) {
+    BandScore b;
+    b.min_speed = bands_.back().max_speed;
+    b.max_speed = b.min_speed + 1.0;
     bands_.push_back(b);
   }
 }
@@ -52,6 +59,11 @@ void Scoreboard::add(const ShotResult& shot) {
     goals_ += o.goal() ? 1 : 0;
     deflected_in_ += (o.goal() && !o.on_target) ? 1 : 0;
   }
+  for (const LyingOutcome& l : shot.lying) {
+    ++lying_;
+    lying_moved_ += l.moved() ? 1 : 0;
+    lying_in_goal_ += l.fate == BallFate::Goal ? 1 : 0;
+  }
   results_.push_back(shot);
 }
 
@@ -65,6 +77,9 @@ std::string Scoreboard::table() const {
   for (const BandScore& b : bands_) row(fmt::format("{:.1f}-{:.1f} m/s", b.min_speed, b.max_speed), b);
   row("all", total_);
   if (deflected_in_ > 0) s += fmt::format("({} off-target balls deflected into the goal)\n", deflected_in_);
+  if (lying_ > 0)
+    s += fmt::format("({} balls lay on the pitch, not counted above: {} were set rolling, {} ended in the goal)\n",
+                     lying_, lying_moved_, lying_in_goal_);
   const ReboundSummary r = rebounds();
   if (r.blocked > 0) {
     s += fmt::format("rebounds: {} balls left the arm, {} stayed out of the goal", r.blocked, r.kept_out);
@@ -155,9 +170,20 @@ std::string Scoreboard::json(const Config& config) const {
           o.release.aim_y, o.release.rolling_decel, o.on_target, toString(o.fate), o.saved(), o.arm_contacts,
           r.stats.frames, r.stats.plans, r.stats.unreachable, o.p_final.x(), o.p_final.y(), degOrNull(o.rebound_heading),
           degOrNull(o.aim_error));
+      // The throws' effects (issue 15), only when configured: with them off the bytes are today's.
+      if (config.sim.shots.release_slip_max > 0.0 || config.sim.shots.hand_time_max > 0.0) {
+        s.pop_back();
+        s += fmt::format(R"(, "slip": {:.4f}, "hand_time": {:.4f}}})", o.release.slip, o.release.hand_time);
+      }
     }
   }
-  s += "\n  ]\n}\n";
+  s += "\n  ]";
+  if (config.sim.shots.lying_balls_max > 0) {
+    // Balls that lay on the pitch: reported, not scored.
+    s += fmt::format(",\n  \"lying\": {{\"balls\": {}, \"moved\": {}, \"in_goal\": {}}}", lying_, lying_moved_,
+                     lying_in_goal_);
+  }
+  s += "\n}\n";
   return s;
 }
 

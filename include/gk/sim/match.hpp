@@ -30,6 +30,18 @@ struct BallOutcome {
   bool saved() const { return on_target && !goal(); }
 };
 
+/// What became of a ball that lay on the pitch when the shot started (Shot::lying). Not
+/// scored: it was nobody's shot.
+struct LyingOutcome {
+  LyingBall ball;
+  BallFate fate = BallFate::Stopped;  ///< With the keeper.
+  Vec2 p_final{0.0, 0.0};             ///< Metres, frame W: where it was when the shot ended.
+
+  /// Something (a thrown ball, the arm) set it rolling: it is more than a micrometre from
+  /// where it lay (Box2D keeps positions in single precision).
+  bool moved() const { return (p_final - ball.p).norm() > 1e-6; }
+};
+
 /// Counters of one shot's keeper run, for diagnosing a planner.
 struct ShotStats {
   int frames = 0;          ///< Camera frames delivered to the planner.
@@ -44,7 +56,8 @@ struct ShotStats {
 
 struct ShotResult {
   int index = 0;
-  std::vector<BallOutcome> balls;
+  std::vector<BallOutcome> balls;   ///< The thrown balls only: the ones scored.
+  std::vector<LyingOutcome> lying;  ///< Balls that lay on the pitch, not scored.
   ShotStats stats;
 };
 
@@ -93,13 +106,26 @@ private:
   std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner.
 };
 
+/// Lays out shot's felt (slope, seam) and the balls lying on it in a new world, before any
+/// ball is thrown: world ball k < shot.lying.size() is lying ball k, thrown ball i is
+/// world ball shot.lying.size() + i.
+void prepareWorld(World& world, const Shot& shot);
+
+/// Puts thrown ball `b` in play now, with its slip and its thrower's hand. Returns its id.
+int throwBall(World& world, const BallRelease& b);
+
 /// The time step loop shared by both runs of a shot ends when every ball has been
 /// released and has settled (stopped, crossed the goal line, or left), or at shots.max_duration.
+/// The fates of the thrown balls, in release order.
 std::vector<BallFate> runUnguarded(const Config& config, const Shot& shot);
 
-/// The outcome of every ball of `shot` once the keeper's run in `world` has ended, given
-/// the fates of its run without the keeper (runUnguarded).
+/// The outcome of every thrown ball of `shot` once the keeper's run in `world` has ended,
+/// given the fates of its run without the keeper (runUnguarded). Balls lying on the pitch
+/// are not among them (lyingOutcomes).
 std::vector<BallOutcome> scoreShot(const Config& config, const Shot& shot, const std::vector<BallFate>& unguarded,
                                    const World& world);
+
+/// What became of the balls lying on the pitch in the keeper's run in `world`.
+std::vector<LyingOutcome> lyingOutcomes(const Shot& shot, const World& world);
 
 } // namespace gk

@@ -29,9 +29,12 @@ struct ReboundSummary {
   int within_20deg = 0; ///< Aimed balls within 20 degrees of their aim.
 };
 
+/// Scores thrown balls only: balls that lay on the pitch (ShotResult::lying) are counted
+/// apart, never as shots, saves or goals.
 class Scoreboard {
 public:
-  Scoreboard();
+  /// The bands 1-1.5, 1.5-2, 2-3 and 3-4 m/s, and one per m/s above while below speed_max.
+  explicit Scoreboard(double speed_max = 4.0);
   void add(const ShotResult& shot);
 
   int shots() const { return shots_; }
@@ -60,6 +63,9 @@ private:
   int shots_ = 0;
   int goals_ = 0;
   int deflected_in_ = 0; ///< Off-target balls the keeper turned into goals.
+  int lying_ = 0;        ///< Balls that lay on the pitch at a shot's start (not scored).
+  int lying_moved_ = 0;  ///< Of those, balls something set rolling.
+  int lying_in_goal_ = 0;///< Of those, balls that ended in the goal (not goals: nobody shot them).
   BandScore total_;
   std::vector<BandScore> bands_;
   std::vector<ShotResult> results_;

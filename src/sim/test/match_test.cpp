@@ -8,6 +8,25 @@
 namespace gk {
 namespace {
 
+/// Every effect of issue 15's "throws" on, at the hard end: 1-3 balls up to 6 m/s from 0.8 m.
+Config throwsOn() {
+  Config c;
+  c.sim.shots.release_slip_min = 0.2;
+  c.sim.shots.release_slip_max = 0.8;
+  c.sim.shots.hand_time_min = 0.05;
+  c.sim.shots.hand_time_max = 0.2;
+  c.sim.shots.lying_balls_min = 0;
+  c.sim.shots.lying_balls_max = 2;
+  c.sim.shots.balls_per_shot_min = 1;
+  c.sim.shots.balls_per_shot_max = 3;
+  c.sim.shots.release_spread = 1.0;
+  c.sim.shots.speed_max = 6.0;
+  c.sim.shots.release_distance_min = 0.8;
+  c.sim.ball.felt_tilt_max_deg = 1.0;
+  c.sim.ball.seam_kick_max = 0.05;
+  return c;
+}
+
 std::string runMatch(const Config& c, int shots) {
   MatchRunner runner(c);
   Scoreboard board;
@@ -20,7 +39,7 @@ std::string runMatch(const Config& c, int shots) {
 // Same configuration and seed, same bytes: the simulation is deterministic (cf. Box2D's test_determinism).
 TEST(Match, Deterministic) {
   Config c;
-  c.sim.shots.balls_per_shot = 2;
+  c.sim.shots.balls_per_shot_min = c.sim.shots.balls_per_shot_max = 2;
   const std::string a = runMatch(c, 12);
   const std::string b = runMatch(c, 12);
   EXPECT_EQ(a, b);
@@ -64,7 +83,7 @@ TEST(Match, DeterministicEveryPlanner) {
   for (const PlannerKind kind : {PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle}) {
     Config c;
     c.planner.kind = kind;
-    c.sim.shots.balls_per_shot = 2;
+    c.sim.shots.balls_per_shot_min = c.sim.shots.balls_per_shot_max = 2;
     EXPECT_EQ(runMatch(c, 6), runMatch(c, 6)) << choiceName(kPlannerKindChoices, kind);
   }
 }
@@ -139,6 +158,73 @@ TEST(Match, UnreachableReadyPoseRejected) {
   Config c;
   c.arm.ready.x = 0.9;
   EXPECT_THROW(MatchRunner{c}, ConfigError);
+}
+
+// With every throw effect on a match is still deterministic, and a shot is the same run
+// alone or after others.
+TEST(Match, DeterministicWithEveryThrowEffect) {
+  const Config c = throwsOn();
+  EXPECT_EQ(runMatch(c, 10), runMatch(c, 10));
+  MatchRunner runner(c);
+  const ShotResult alone = runner.runShot(7);
+  for (int i = 0; i < 7; ++i) (void)runner.runShot(i);
+  const ShotResult again = runner.runShot(7);
+  ASSERT_EQ(alone.balls.size(), again.balls.size());
+  for (std::size_t k = 0; k < alone.balls.size(); ++k) {
+    EXPECT_EQ(alone.balls[k].fate, again.balls[k].fate);
+    EXPECT_EQ(alone.balls[k].p_final, again.balls[k].p_final);
+  }
+  ASSERT_EQ(alone.lying.size(), again.lying.size());
+  EXPECT_EQ(alone.stats.frames, again.stats.frames);
+  EXPECT_EQ(alone.stats.duration, again.stats.duration);
+}
+
+// Balls lying on the pitch are not scored: a shot's outcomes are its thrown balls, and the
+// lying ones are reported apart, where they were left unless something hit them.
+TEST(Match, LyingBallsAreNotScored) {
+  Config c;
+  c.sim.shots.lying_balls_min = c.sim.shots.lying_balls_max = 2;
+  MatchRunner runner(c);
+  Scoreboard board;
+  int still = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, i);
+    const ShotResult r = runner.runShot(i);
+    ASSERT_EQ(r.balls.size(), shot.balls.size());
+    ASSERT_EQ(r.lying.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_EQ(r.lying[k].ball.p, shot.lying[k].p);
+      if (r.lying[k].moved()) continue;
+      ++still;
+      EXPECT_NEAR((r.lying[k].p_final - shot.lying[k].p).norm(), 0.0, 1e-6);
+      EXPECT_EQ(r.lying[k].fate, BallFate::Stopped);
+    }
+    board.add(r);
+  }
+  EXPECT_GT(still, 30);
+  EXPECT_EQ(board.balls(), 20);
+  EXPECT_NE(board.table().find("40 balls lay on the pitch, not counted above"), std::string::npos);
+}
+
+// Balls thrown at up to 6 m/s from 0.8 m run to the end, are scored, and land in a 5-6 m/s band.
+TEST(Match, FastCloseShots) {
+  Config c;
+  c.sim.shots.speed_min = 4.0;
+  c.sim.shots.speed_max = 6.0;
+  c.sim.shots.release_distance_min = 0.8;
+  c.sim.shots.release_distance_max = 1.2;
+  MatchRunner runner(c);
+  Scoreboard board(c.sim.shots.speed_max);
+  for (int i = 0; i < 12; ++i) {
+    const ShotResult r = runner.runShot(i);
+    EXPECT_LT(r.stats.duration, c.sim.shots.max_duration);
+    EXPECT_GT(r.stats.detections, 0);
+    for (const BallOutcome& o : r.balls) EXPECT_NE(o.fate, BallFate::Rolling);
+    board.add(r);
+  }
+  ASSERT_EQ(board.bands().size(), 6u);
+  EXPECT_EQ(board.bands()[4].balls + board.bands()[5].balls, 12);
+  EXPECT_NE(board.table().find("5.0-6.0 m/s"), std::string::npos);
 }
 
 } // namespace gk
