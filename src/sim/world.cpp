@@ -219,14 +219,15 @@ void World::step(double dt) {
       const Vec2 dir = slip / slip_speed;
       if (slip_speed <= 3.5 * a * dt) {
         v = (5.0 * v + 2.0 * s.v_spin) / 7.0;
+        if (m.sloped) v += m.felt.g_slope * (5.0 / 7.0 * dt);  // rolling from here on (below)
         s.v_spin = v;
       } else {
         v -= dir * (a * dt);
         s.v_spin += dir * (2.5 * a * dt);
+        // On a slope gravity's component along the felt acts through the centre: it changes
+        // v and not the spin, and the friction above then works on the slip it makes.
+        if (m.sloped) v += m.felt.g_slope * dt;
       }
-      // On a slope gravity's component along the felt acts through the centre: it changes
-      // v and not the spin, and the friction above then works on the slip it makes.
-      if (m.sloped) v += m.felt.g_slope * dt;
     } else {
       // A rolling ball on a slope: gravity along the felt and the friction that keeps it
       // rolling give a solid sphere 5/7 of g sin(tilt). Before the rolling resistance, so

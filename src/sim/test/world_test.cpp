@@ -249,4 +249,22 @@ TEST(World, LyingBallStillUntilHit) {
   EXPECT_LT(lying.v.x(), -1.0);
 }
 
+// On a slope a rolling ball still meets its rolling resistance: rolling straight uphill it
+// slows at rolling_decel + 5/7 g sin(tilt); a slid release on the slope ends rolling too.
+TEST(World, SlopeKeepsRollingResistance) {
+  World w(SimConfig{}, ArmConfig{}, false);
+  FeltState felt;
+  const double g_s = 9.81 * std::sin(degToRad(1.0));
+  felt.g_slope = {g_s, 0.0};  // downhill towards +x: the balls roll uphill
+  w.setFelt(felt);
+  w.addBall(BallColor::Orange, {3.0, 0.3}, {-2.0, 0.0}, 0.3);
+  w.addBall(BallColor::Green, {3.0, -0.3}, {-2.0, 0.0}, 0.3, Vec2(-1.0, 0.0), 0.0);
+  for (int i = 0; i < 1000; ++i) w.step(0.001);
+  EXPECT_NEAR(w.balls()[0].v.x(), -(2.0 - (0.3 + 5.0 / 7.0 * g_s) * 1.0), 1e-3);
+  EXPECT_LT((w.balls()[1].v - w.balls()[1].v_spin).norm(), 1e-4) << "the slid ball rolls again";
+  const double v1 = w.balls()[1].v.x();
+  for (int i = 0; i < 100; ++i) w.step(0.001);
+  EXPECT_NEAR(w.balls()[1].v.x() - v1, (0.3 + 5.0 / 7.0 * g_s) * 0.1, 1e-4);
+}
+
 } // namespace gk
