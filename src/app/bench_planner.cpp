@@ -72,7 +72,9 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     return kExitUsage;
   }
   const int n = options.shots;
+  const Scoreboard bands(config.sim.shots.speed_max);
   std::array<Scoreboard, kKinds.size()> boards;
+  boards.fill(bands);
   std::array<double, kKinds.size()> seconds{};
   std::array<double, kKinds.size()> simulated{};  // seconds of simulated time
   std::vector<PredictionTrace> traces;

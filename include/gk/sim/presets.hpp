@@ -10,8 +10,9 @@ namespace gk {
 
 namespace preset_detail {
 
-// Measured: the D435's exposure-to-host latency, its bursts and stalls, and the servos and
-// calibration as a real robot has them.
+// Measured: the D435's exposure-to-host latency, its bursts and stalls, the servos and
+// calibration as a real robot has them, and a person's throw (hand, slide, a felt that is
+// not flat, a ball left lying).
 inline constexpr std::string_view kRealistic[] = {
     "camera.latency=0.085",
     "sim.timing.latency_jitter=0.008",
@@ -26,11 +27,18 @@ inline constexpr std::string_view kRealistic[] = {
     "sim.model_error.supply_voltage=11.1",
     "sim.model_error.camera_position=0.01",
     "sim.model_error.camera_angle_deg=0.5",
+    "sim.shots.release_slip_min=0.0",
+    "sim.shots.release_slip_max=0.5",
+    "sim.shots.hand_time_min=0.05",
+    "sim.shots.hand_time_max=0.2",
+    "sim.ball.felt_tilt_max_deg=0.25",
+    "sim.ball.seam_kick_max=0.02",
+    "sim.shots.lying_balls_max=1",
 };
 
 // The test a demanding user would set: 1-6 m/s from 0.8-2.5 m, 100 ms with jitter and
 // stalls, long bursts of misses and lost frames, the colour stream's timestamp offset,
-// +-20 % servos.
+// +-20 % servos, a hidden and sliding release, two balls in a third of the shots.
 inline constexpr std::string_view kHard[] = {
     "sim.shots.speed_min=1.0",
     "sim.shots.speed_max=6.0",
@@ -51,6 +59,16 @@ inline constexpr std::string_view kHard[] = {
     "sim.model_error.supply_voltage=11.1",
     "sim.model_error.camera_position=0.02",
     "sim.model_error.camera_angle_deg=1.0",
+    "sim.shots.release_slip_min=0.0",
+    "sim.shots.release_slip_max=1.0",
+    "sim.shots.hand_time_min=0.05",
+    "sim.shots.hand_time_max=0.2",
+    "sim.ball.felt_tilt_max_deg=0.5",
+    "sim.ball.seam_kick_max=0.05",
+    "sim.shots.balls_per_shot_max=2",
+    "sim.shots.balls_per_shot_weights=[2, 1, 1]",
+    "sim.shots.release_spread=1.0",
+    "sim.shots.lying_balls_max=2",
 };
 
 } // namespace preset_detail
