@@ -133,7 +133,14 @@ int runSim(const SimOptions& options) {
                    .c_str(),
                stdout);
   }
-  std::fputs(fmt::format("simulated in {:.1f} s on {} thread(s)\n", seconds, jobs).c_str(), stdout);
+  double played = 0.0;  // seconds of play, the keeper's runs (each shot also runs once without it)
+  for (const auto& r : results) played += r->stats.duration;
+  // Play over the CPU time it took (wall time x threads): how much faster than real time
+  // one core runs this sensor and preset.
+  std::fputs(fmt::format("simulated {:.1f} s of play in {:.1f} s on {} thread(s): {:.1f}x real time per thread\n",
+                         played, seconds, jobs, seconds > 0.0 ? played / (seconds * jobs) : 0.0)
+                 .c_str(),
+             stdout);
   if (!options.json_path.empty()) return writeTextFile(options.json_path, board.json(config));
   return kExitOk;
 }
