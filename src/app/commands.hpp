@@ -54,6 +54,16 @@ struct BenchVisionOptions {
 /// `goalkeeper bench vision`: BallDetector against the report's PCL/OpenCV pipeline.
 int runBenchVision(const BenchVisionOptions& options);
 
+struct BenchCameraModelOptions {
+  ConfigOptions config;
+  std::string bag;                 ///< A RealSense recording of a static scene (two depth frames or more).
+  int seed = -1;                   ///< -1: the configuration's sim.seed.
+  std::string json_path;
+};
+
+/// `goalkeeper bench camera-model`: the rendered D435's depth statistics against a recording's.
+int runBenchCameraModel(const BenchCameraModelOptions& options);
+
 struct BenchPlannerOptions {
   ConfigOptions config;
   int shots = 1000;

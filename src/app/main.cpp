@@ -85,6 +85,16 @@ int main(int argc, char** argv) {
   bench_vision_cmd->add_option("--seed", bench_vision.seed, "random seed (default: the configuration's sim.seed)");
   bench_vision_cmd->add_option("--json", bench_vision.json_path, "also write the results as JSON to this file");
 
+  gk::app::BenchCameraModelOptions bench_camera;
+  CLI::App* bench_camera_cmd = bench_cmd->add_subcommand(
+      "camera-model", "the rendered D435's depth noise, holes and edges against a real recording's, range by range");
+  addConfigOptions(bench_camera_cmd, bench_camera.config);
+  bench_camera_cmd->add_option("--bag", bench_camera.bag, "RealSense recording (ROS bag) of a static scene")
+      ->required()
+      ->check(CLI::ExistingFile);
+  bench_camera_cmd->add_option("--seed", bench_camera.seed, "random seed (default: the configuration's sim.seed)");
+  bench_camera_cmd->add_option("--json", bench_camera.json_path, "also write the results as JSON to this file");
+
   gk::app::BenchPlannerOptions bench_planner;
   CLI::App* bench_planner_cmd = bench_cmd->add_subcommand(
       "planner", "save rates of the seed, kalman and oracle planners on the same shots, and prediction error");
@@ -200,6 +210,7 @@ int main(int argc, char** argv) {
   if (defaults_cmd->parsed()) return configCommand(cfg, true);
   if (show_cmd->parsed()) return configCommand(cfg, false);
   if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
+  if (bench_camera_cmd->parsed()) return gk::app::runBenchCameraModel(bench_camera);
   if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
   if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
   if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
