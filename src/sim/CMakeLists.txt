@@ -4,7 +4,8 @@ gk_module(NAME sim SOURCES world.cpp camera_model.cpp shots.cpp sim_servo_bus.cp
 gk_test(NAME sim_test SOURCES test/world_test.cpp test/camera_model_test.cpp test/shots_test.cpp
         test/match_test.cpp test/calibration_sim_test.cpp DEPS gk::sim)
 # The rendered D435, apart from sim_test so that it builds on its own.
-gk_test(NAME rgbd_test SOURCES test/rgbd_camera_test.cpp test/rgbd_pipeline_test.cpp test/depth_stats_test.cpp DEPS gk::sim)
+gk_test(NAME rgbd_test SOURCES test/rgbd_camera_test.cpp test/rgbd_pipeline_test.cpp test/depth_stats_test.cpp
+        test/camera_realism_test.cpp DEPS gk::sim)
 
 # Milliseconds per rendered frame (median of 200); not a test: timings do not belong in CI.
 add_executable(render_bench bench/render_bench.cpp)

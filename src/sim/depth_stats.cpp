@@ -345,14 +345,15 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
     s.subpixel_effective = a.z.empty() ? nan : 0.08 * sig / s.sigma_formula;
     s.sigma_patch = nan;
     if (a.z.empty()) continue;
-    // Ball-sized square patches on a grid, wholly on this bin's smooth blocks, >= 80 % measured.
+    // Ball-sized square patches on a grid of half their side, wholly on this bin's smooth blocks, >= 80 % measured.
     const double r_px = 0.5 * o.ball_diameter * fx / s.z_median;
     s.patch_pixels = static_cast<int>(std::lround(std::numbers::pi * r_px * r_px));
     const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(s.patch_pixels)))));
     double m2 = 0.0;
     int np = 0;
-    for (int v0 = 0; v0 + side <= bh * B; v0 += side) {
-      for (int u0 = 0; u0 + side <= bw * B; u0 += side) {
+    const int stride = std::max(1, side / 2);  // half-overlapping, so that narrow regions hold some
+    for (int v0 = 0; v0 + side <= bh * B; v0 += stride) {
+      for (int u0 = 0; u0 + side <= bw * B; u0 += stride) {
         bool inside = true;
         for (int v = v0; v < v0 + side && inside; v += std::max(1, std::min(side - 1, B / 2)))
           for (int u = u0; u < u0 + side && inside; u += std::max(1, std::min(side - 1, B / 2)))
@@ -441,6 +442,8 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
 
 namespace {
 
+constexpr int kPairs = 3;  // rendered frame pairs per range
+
 // The renderer looking level along +x from 2.5 m above the felt, yawed by `yaw_deg`, at a
 // felt wall `wall_x` ahead that fills the view (5 m tall, the felt 30 m wide).
 void wallScene(CameraConfig& cam, SimConfig& sim, double wall_x, double yaw_deg) {
@@ -457,13 +460,22 @@ void wallScene(CameraConfig& cam, SimConfig& sim, double wall_x, double yaw_deg)
   sim.render.sun_patches = 0;
 }
 
+// Statistics of two rendered frames; with `narrow`, also those of blocks within 10 % of
+// `z_narrow` alone (a yawed wall spans many depths; its figures are compared at the real
+// bin's median depth).
 DepthStats twoFrames(const CameraConfig& cam, const SimConfig& sim, const Scene& scene, std::uint64_t seed,
-                     std::uint64_t stream, const DepthStatsOptions& o) {
+                     std::uint64_t stream, const DepthStatsOptions& o, double z_narrow = 0.0,
+                     DepthBinStats* narrow = nullptr) {
   D435Renderer r(cam, sim);
   Rng rng = Rng::stream(seed, stream);
   RgbdFrame f0, f1;
   r.render(scene, 0.0, 0, rng, f0);
   r.render(scene, 1.0 / cam.rate, 1, rng, f1);
+  if (narrow != nullptr) {
+    DepthStatsOptions on = o;
+    on.bin_edges = {0.9 * z_narrow, 1.1 * z_narrow};
+    *narrow = computeDepthStats({&f0.depth, &f1.depth}, cam.depth, f0.depth_scale, on).bins[0];
+  }
   return computeDepthStats({&f0.depth, &f1.depth}, cam.depth, f0.depth_scale, o);
 }
 
@@ -490,20 +502,56 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
     SimConfig sc = sim;
     const double inc = real.bins[b].incidence_deg;
     wallScene(cam, sc, real.bins[b].z_median * std::cos(inc * std::numbers::pi / 180.0), inc);
-    const DepthStats r = twoFrames(cam, sc, empty, seed, 100 + b, o);
-    s = r.bins[b];
-    const double a = static_cast<double>(r.smooth_pixels) * 2.0;
-    area += a;
-    if (a > 0.0 && !std::isnan(r.hole_fraction)) {
-      const double h = r.hole_fraction * a;
-      holes += h;
-      if (!std::isnan(r.hole_cluster_fraction)) {
-        clustered += r.hole_cluster_fraction * h;
-        if (r.hole_cluster_mean_pixels > 0.0) clusters += r.hole_cluster_fraction * h / r.hole_cluster_mean_pixels;
+    // kPairs pairs of frames, so that the rendered figures' own sampling error (correlated
+    // noise has few independent samples in a narrow band) stays well inside the tolerances.
+    DepthBinStats acc;
+    double w = 0.0;
+    for (int k = 0; k < kPairs; ++k) {
+      DepthBinStats one;
+      const DepthStats r = twoFrames(cam, sc, empty, seed, 100 + b + 1000 * static_cast<std::uint64_t>(k), o,
+                                     real.bins[b].z_median, &one);
+      if (k == 0) acc = one;
+      if (one.blocks > 0) {
+        const double n = static_cast<double>(one.blocks);
+        const auto sq = [](double x) { return x * x; };
+        if (k == 0) {
+          acc.sigma_plane = acc.sigma_temporal = acc.sigma_patch = acc.lag1 = acc.lag1_temporal = 0.0;
+          acc.blocks = 0;
+          acc.patches = 0;
+        }
+        acc.sigma_plane += n * sq(one.sigma_plane);
+        acc.sigma_temporal += n * sq(one.sigma_temporal);
+        acc.sigma_patch += one.patches > 0 ? n * sq(one.sigma_patch) : 0.0;
+        acc.lag1 += n * one.lag1;
+        acc.lag1_temporal += n * one.lag1_temporal;
+        acc.blocks += one.blocks;
+        acc.patches += one.patches;
+        w += n;
+      }
+      const double a = static_cast<double>(r.smooth_pixels) * 2.0;
+      area += a;
+      if (a > 0.0 && !std::isnan(r.hole_fraction)) {
+        const double h = r.hole_fraction * a;
+        holes += h;
+        if (!std::isnan(r.hole_cluster_fraction)) {
+          clustered += r.hole_cluster_fraction * h;
+          if (r.hole_cluster_mean_pixels > 0.0) clusters += r.hole_cluster_fraction * h / r.hole_cluster_mean_pixels;
+        }
       }
     }
+    if (w > 0.0) {
+      acc.sigma_plane = std::sqrt(acc.sigma_plane / w);
+      acc.sigma_temporal = std::sqrt(acc.sigma_temporal / w);
+      acc.sigma_patch = acc.patches > 0 ? std::sqrt(acc.sigma_patch / w) : std::numeric_limits<double>::quiet_NaN();
+      acc.lag1 /= w;
+      acc.lag1_temporal /= w;
+      acc.subpixel_effective = 0.08 * acc.sigma_temporal / acc.sigma_formula;
+    }
+    s = acc;
+    s.z_lo = real.bins[b].z_lo;
+    s.z_hi = real.bins[b].z_hi;
   }
-  out.smooth_pixels = static_cast<std::int64_t>(area / 2.0);
+  out.smooth_pixels = static_cast<std::int64_t>(area / (2.0 * kPairs));
   out.hole_fraction = area > 0.0 ? holes / area : std::numeric_limits<double>::quiet_NaN();
   out.hole_cluster_fraction = holes > 0.0 ? clustered / holes : std::numeric_limits<double>::quiet_NaN();
   out.hole_cluster_mean_pixels = clusters > 0.0 ? clustered / clusters : std::numeric_limits<double>::quiet_NaN();
@@ -555,6 +603,7 @@ std::vector<DepthStatCheck> compareDepthStats(const DepthStats& real, const Dept
   add("hole_fraction_pct", nan, 100.0 * real.hole_fraction, 100.0 * rendered.hole_fraction, 0.25, false);
   add("hole_clustered_pct", nan, 100.0 * real.hole_cluster_fraction, 100.0 * rendered.hole_cluster_fraction, 0.25,
       false);
+  add("hole_cluster_mean_px", nan, real.hole_cluster_mean_pixels, rendered.hole_cluster_mean_pixels, 0.25, false);
   if (real.edges.pixels > 0) {
     add("edge_invalid_pct", nan, 100.0 * real.edges.invalid, 100.0 * rendered.edges.invalid, 0.25, false);
     add("edge_foreground_pct", nan, 100.0 * real.edges.foreground, 100.0 * rendered.edges.foreground, 0.25, false);

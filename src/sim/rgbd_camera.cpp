@@ -193,6 +193,12 @@ struct D435Renderer::Impl {
   std::vector<float> row_shade;
   std::vector<std::size_t> edge_pixels;  // marked as near a depth edge, in marking order
   std::vector<float> depth_noise;  // standard normal draws, one per depth pixel
+  std::vector<float> edge_other;   // per edge_pixels entry: the true depth across the edge
+  // Spatially correlated unit-variance noise, kTile x kTile, periodic: each frame reads a
+  // window at a random offset and sign (empty: independent per-pixel noise).
+  static constexpr int kTileBits = 10;
+  static constexpr int kTile = 1 << kTileBits;
+  std::vector<float> noise_tile;
   std::vector<float> row_bgr;      // one colour row before noise, DN
   std::vector<float> row_noise;    // its noise, DN
 
@@ -237,6 +243,9 @@ struct D435Renderer::Impl {
     for (std::size_t i = 0; i < kNormalTable; ++i)
       color_noise_table[i] = static_cast<float>(cfg.color_noise) * normal_table[i];
     depth_k = cfg.depth_noise_scale * depthRms(camera, 1.0);
+    if (cfg.hole_cluster_mean_pixels < cfg.hole_cluster_min_pixels)
+      throw std::invalid_argument("sim.render.hole_cluster_mean_pixels must be at least hole_cluster_min_pixels");
+    if (cfg.depth_noise_correlation_px > 0.0) makeNoiseTile(static_cast<std::uint64_t>(sim.seed));
     fB = camera.depth.fx * camera.baseline;
 
     const std::size_t n = static_cast<std::size_t>(camera.depth.width) * static_cast<std::size_t>(camera.depth.height);
@@ -252,6 +261,69 @@ struct D435Renderer::Impl {
     row_shade.resize(w);
     row_bgr.resize(3u * w);
     row_noise.resize(3u * w);
+  }
+
+  // White noise (from the run's seed) blurred by a Gaussian of depth_noise_correlation_px,
+  // periodic so that windows may wrap, rescaled to unit variance. A frame costs a copy of a
+  // window; a 1024 x 1024 tile has room for ~3000 independent 20-pixel patches per axis pair.
+  void makeNoiseTile(std::uint64_t seed) {
+    const double sb = cfg.depth_noise_correlation_px;
+    const int rad = static_cast<int>(std::ceil(4.0 * sb));
+    std::vector<float> kern(static_cast<std::size_t>(2 * rad + 1));
+    for (int k = -rad; k <= rad; ++k)
+      kern[static_cast<std::size_t>(k + rad)] = static_cast<float>(std::exp(-0.5 * k * k / (sb * sb)));
+    const std::size_t T = kTile;
+    const std::size_t n = T * T;
+    std::vector<float> white(n), tmp(n);
+    Rng rng = Rng::stream(seed, 0x44455054484E4F49ull);  // "DEPTHNOI"
+    for (std::size_t i = 0; i < n; i += 4) {  // n is a multiple of 4
+      const std::uint64_t r = rng.next();
+      for (std::size_t j = 0; j < 4; ++j) white[i + j] = normal_table[(r >> (16 * j)) & (kNormalTable - 1)];
+    }
+    const std::size_t mask = T - 1;
+    for (std::size_t v = 0; v < T; ++v)
+      for (std::size_t u = 0; u < T; ++u) {
+        float acc = 0.0f;
+        for (int k = -rad; k <= rad; ++k)
+          acc += kern[static_cast<std::size_t>(k + rad)] * white[v * T + ((u + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask)];
+        tmp[v * T + u] = acc;
+      }
+    noise_tile.assign(n, 0.0f);
+    for (int k = -rad; k <= rad; ++k) {
+      const float w = kern[static_cast<std::size_t>(k + rad)];
+      for (std::size_t v = 0; v < T; ++v) {
+        const float* src = tmp.data() + ((v + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask) * T;
+        float* dst = noise_tile.data() + v * T;
+        for (std::size_t u = 0; u < T; ++u) dst[u] += w * src[u];
+      }
+    }
+    double sum_sq = 0.0;
+    for (const float x : noise_tile) sum_sq += static_cast<double>(x) * static_cast<double>(x);
+    const float scale = static_cast<float>(1.0 / std::sqrt(sum_sq / static_cast<double>(n)));
+    for (float& x : noise_tile) x *= scale;
+  }
+
+  // depth_noise from the tile: a window at a random offset, random sign.
+  void tileNoise(Rng& bits) {
+    const std::uint64_t r = bits.next();
+    const std::size_t T = kTile, mask = T - 1;
+    const std::size_t ox = r & mask, oy = (r >> kTileBits) & mask;
+    const float sign = ((r >> (2 * kTileBits)) & 1u) ? -1.0f : 1.0f;
+    const std::size_t W = static_cast<std::size_t>(camera.depth.width), H = static_cast<std::size_t>(camera.depth.height);
+    for (std::size_t v = 0; v < H; ++v) {
+      const float* row = noise_tile.data() + ((v + oy) & mask) * T;
+      float* dst = depth_noise.data() + v * W;
+      // Two contiguous runs (the window may wrap), so that the copy vectorises.
+      std::size_t u = 0;
+      while (u < W) {
+        const std::size_t start = (u + ox) & mask;
+        const std::size_t len = std::min(W - u, T - start);
+        const float* __restrict src = row + start;
+        float* __restrict out = dst + u;
+        for (std::size_t k = 0; k < len; ++k) out[k] = sign * src[k];
+        u += len;
+      }
+    }
   }
 
   static void setupImager(Imager& im, const Intrinsics& K, const Iso3& X_WI) {
@@ -502,16 +574,21 @@ struct D435Renderer::Impl {
 
     // Depth edges: the farther pixel of a neighbour pair that sees two different surfaces
     // whose true depths differ by more than edge_threshold, and edge_width - 1 more beyond
-    // it, may be invalid.
-    if (cfg.edge_width > 0 && cfg.edge_invalid_probability > 0.0) {
+    // it (and as many on the near side if edge_near_side), may be invalid or flying.
+    const double p_inv = cfg.edge_invalid_probability;
+    const double p_fly = cfg.edge_flying_probability;
+    if (cfg.edge_width > 0 && (p_inv > 0.0 || p_fly > 0.0)) {
       const float thr = static_cast<float>(cfg.edge_threshold);
       const int ew = cfg.edge_width;
+      const bool near_side = cfg.edge_near_side;
       constexpr std::uint8_t kEdge = 2;
       std::uint8_t* drop = depth_drop.data();
-      const float* t = depth_t.data();
+      float* t = depth_t.data();
       const std::uint16_t* id = depth_id.data();
       edge_pixels.clear();
-      const auto markFar = [&](int u, int v, int du, int dv) {
+      edge_other.clear();
+      // From (u, v) on, away from the edge along (du, dv); `other` is the depth across it.
+      const auto mark = [&](int u, int v, int du, int dv, float other) {
         for (int k = 0; k < ew; ++k) {
           const int uu = u + k * du;
           const int vv = v + k * dv;
@@ -520,6 +597,7 @@ struct D435Renderer::Impl {
           if (d & kEdge) continue;
           d = static_cast<std::uint8_t>(d | kEdge);
           edge_pixels.push_back(static_cast<std::size_t>(vv) * uW + static_cast<std::size_t>(uu));
+          edge_other.push_back(other);
         }
       };
       for (int v = 0; v < H; ++v) {
@@ -530,31 +608,48 @@ struct D435Renderer::Impl {
           if (u + 1 < W) {
             const float zr = t[i + 1];
             if (id[i + 1] != id[i] && std::isfinite(zr) && std::abs(zr - z) > thr) {
-              if (zr > z) markFar(u + 1, v, 1, 0);
-              else markFar(u, v, -1, 0);
+              if (zr > z) {
+                mark(u + 1, v, 1, 0, z);
+                if (near_side) mark(u, v, -1, 0, zr);
+              } else {
+                mark(u, v, -1, 0, zr);
+                if (near_side) mark(u + 1, v, 1, 0, z);
+              }
             }
           }
           if (v + 1 < H) {
             const float zd = t[i + uW];
             if (id[i + uW] != id[i] && std::isfinite(zd) && std::abs(zd - z) > thr) {
-              if (zd > z) markFar(u, v + 1, 0, 1);
-              else markFar(u, v, 0, -1);
+              if (zd > z) {
+                mark(u, v + 1, 0, 1, z);
+                if (near_side) mark(u, v, 0, -1, zd);
+              } else {
+                mark(u, v, 0, -1, zd);
+                if (near_side) mark(u, v + 1, 0, 1, z);
+              }
             }
           }
         }
       }
-      const double p = cfg.edge_invalid_probability;
-      for (const std::size_t i : edge_pixels) {
-        const bool invalid = (drop[i] & 1u) || rng.uniform() < p;
+      // One draw per band pixel (two if flying), none for those already occluded.
+      for (std::size_t k = 0; k < edge_pixels.size(); ++k) {
+        const std::size_t i = edge_pixels[k];
+        bool invalid = (drop[i] & 1u) != 0;
+        if (!invalid) {
+          const double x = rng.uniform();
+          invalid = x < p_inv;
+          if (!invalid && x < p_inv + p_fly) t[i] += static_cast<float>(rng.uniform(0.25, 0.75)) * (edge_other[k] - t[i]);
+        }
         drop[i] = invalid ? 1 : 0;
       }
     }
 
-    // Noise on z (Intel's RMS model), range limits, 1 mm quantisation. One draw per pixel,
-    // returned or not, so that what the scene shows never shifts the noise of other pixels.
+    // Noise (Intel's RMS model with the range-dependent subpixel, in disparity or in z),
+    // disparity steps, range limits, 1 mm quantisation. One draw per pixel, returned or
+    // not, so that what the scene shows never shifts the noise of other pixels.
     const std::size_t n = depth_t.size();
-    drawTable(depth_noise.data(), n, normal_table.data(), bits);
-    const float k = static_cast<float>(depth_k);
+    if (noise_tile.empty()) drawTable(depth_noise.data(), n, normal_table.data(), bits);
+    else tileNoise(bits);
     const float zmin = static_cast<float>(camera.min_range);
     const float zmax = static_cast<float>(camera.max_range);
     const float units = 1000.0f;  // depth units per metre (depth_scale 0.001)
@@ -564,16 +659,52 @@ struct D435Renderer::Impl {
     const std::uint8_t* __restrict mat = depth_mat.data();
     const std::uint8_t* __restrict drop = depth_drop.data();
     static_assert(kWall < kArm && kArm < kBall);  // returns depth: felt, walls, arm, balls
-    for (std::size_t i = 0; i < n; ++i) {
-      const float z = tz[i];
-      const float zn = z + k * z * z * e[i];
-      const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
-      const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
-      // Ternaries, not std::min, and no early exit: so that this loop vectorises.
-      const float q = zn * units + 0.5f;
-      const float q_max = q < 65535.0f ? q : 65535.0f;
-      const float q_valid = valid ? q_max : 0.0f;
-      dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+    const float knee = static_cast<float>(cfg.depth_subpixel_knee);
+    if (cfg.depth_noise_in_disparity) {
+      const float fb = static_cast<float>(fB);
+      const float s0 = static_cast<float>(cfg.depth_noise_scale * camera.subpixel);
+      const float s1 = static_cast<float>(cfg.depth_noise_scale * cfg.depth_subpixel_slope);
+      const bool quantise = cfg.disparity_step > 0.0;
+      const float step = static_cast<float>(cfg.disparity_step);
+      const float inv_step = quantise ? 1.0f / step : 0.0f;
+      const float qsel = quantise ? 1.0f : 0.0f;
+      constexpr float kFar = 1000.0f;  // metres: no hit (inf) computes as this, then is dropped
+      for (std::size_t i = 0; i < n; ++i) {
+        const float z = tz[i] < kFar ? tz[i] : kFar;
+        const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
+        const float beyond = zk > 0.0f ? zk : 0.0f;
+        const float dn = fb / z + (s0 + s1 * beyond) * e[i];
+        // Round to the nearest step by truncation (dn >= 0 where it matters; negative
+        // disparities truncate to 0 and are dropped).
+        const float q = static_cast<float>(static_cast<int>(dn * inv_step + 0.5f)) * step;
+        const float d = qsel * q + (1.0f - qsel) * dn;  // exact either way; a branch would not vectorise
+        // Unconditional division (a conditional one would not vectorise under trapping
+        // maths): a disparity that is not positive gives a depth far beyond max_range.
+        const float d_safe = d > 1e-6f ? d : 1e-6f;
+        const float zn = fb / d_safe;
+        const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
+        const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
+        const float qz = zn * units + 0.5f;
+        const float q_max = qz < 65535.0f ? qz : 65535.0f;
+        const float q_valid = valid ? q_max : 0.0f;
+        dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+      }
+    } else {
+      const float k = static_cast<float>(depth_k);
+      const float k1 = static_cast<float>(depth_k * cfg.depth_subpixel_slope / camera.subpixel);
+      for (std::size_t i = 0; i < n; ++i) {
+        const float z = tz[i];
+        const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
+        const float beyond = zk > 0.0f ? zk : 0.0f;
+        const float zn = z + (k + k1 * beyond) * z * z * e[i];
+        const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
+        const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
+        // Ternaries, not std::min, and no early exit: so that this loop vectorises.
+        const float q = zn * units + 0.5f;
+        const float q_max = q < 65535.0f ? q : 65535.0f;
+        const float q_valid = valid ? q_max : 0.0f;
+        dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+      }
     }
 
     // Random holes: geometric gaps between them, so that a 0.5 % rate costs ~1500 draws, not 300 000.
@@ -588,6 +719,31 @@ struct D435Renderer::Impl {
         if (gap >= static_cast<double>(n - i)) break;
         i += static_cast<std::size_t>(gap);
         dst[i] = 0;
+        ++i;
+        if (i >= n) break;
+      }
+    }
+
+    // Clusters of holes: discs at geometric gaps, each of min + exponential(mean - min) pixels.
+    const double pc = cfg.hole_cluster_rate * 1e-6;
+    if (pc > 0.0) {
+      const double inv_log_q = 1.0 / std::log1p(-std::min(pc, 0.5));
+      const double extra = cfg.hole_cluster_mean_pixels - cfg.hole_cluster_min_pixels;
+      std::size_t i = 0;
+      while (true) {
+        const double gap = std::floor(std::log1p(-rng.uniform()) * inv_log_q);
+        if (gap >= static_cast<double>(n - i)) break;
+        i += static_cast<std::size_t>(gap);
+        const double area = cfg.hole_cluster_min_pixels - extra * std::log1p(-rng.uniform());
+        const double r = std::sqrt(area / 3.14159265358979323846);
+        const int rad = static_cast<int>(r);
+        const int cu = static_cast<int>(i % uW), cv = static_cast<int>(i / uW);
+        for (int dv = -rad; dv <= rad; ++dv)
+          for (int du = -rad; du <= rad; ++du) {
+            const int uu = cu + du, vv = cv + dv;
+            if (uu < 0 || uu >= W || vv < 0 || vv >= H || du * du + dv * dv > r * r) continue;
+            dst[static_cast<std::size_t>(vv) * uW + static_cast<std::size_t>(uu)] = 0;
+          }
         ++i;
         if (i >= n) break;
       }

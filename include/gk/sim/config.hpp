@@ -125,17 +125,48 @@ struct RenderConfig {
   /// DN (0..255), Gaussian colour sensor noise per channel [E]: a few DN is typical of an
   /// 8-bit sensor in indoor light.
   double color_noise = 2.0;
-  /// Multiplies Intel's depth RMS model (depthRms: Z^2 * subpixel / (f * B), reference.md).
+  /// Multiplies the per-pixel depth noise model below (Intel's Z^2 * subpixel / (f * B),
+  /// reference.md, with the range-dependent subpixel).
   double depth_noise_scale = 1.0;
-  /// Probability that a depth pixel is a random hole (0) [E]; real depth has holes (reference.md).
-  double hole_probability = 0.005;
+  /// Add the noise to the disparity fB/z (what a stereo matcher errs in) rather than to z.
+  /// false: z + Intel's RMS * normal, the renderer before issue 15.
+  bool depth_noise_in_disparity = true;
+  /// Pixels of disparity RMS gained per metre of range beyond depth_subpixel_knee, on top
+  /// of camera.subpixel (0.08): fitted to the real D435 recording's temporal σ at 0.5-2.4 m
+  /// (`goalkeeper bench camera-model`, docs/physics.md) [D]. 0 = Intel's constant subpixel.
+  double depth_subpixel_slope = 0.049;
+  double depth_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here [D].
+  /// Pixels: the depth noise is white noise blurred by a Gaussian of this σ (spatially
+  /// correlated, as the real D435's: lag-1 autocorrelation 0.98 of two frames' difference at
+  /// 1-2.4 m gives 3.2 px) [D]. 0 = independent per-pixel noise (before issue 15).
+  double depth_noise_correlation_px = 3.2;
+  /// Pixels: disparity is reported in steps of this (the D4's 1/32 px subpixel) [D]; 0 = off.
+  double disparity_step = 0.03125;
+  /// Probability that a depth pixel is a lone random hole (0): the real recording's smooth
+  /// surfaces have 0.33 % holes, 53 % of them outside clusters of >= 20 px [D].
+  double hole_probability = 0.0018;
+  /// Clusters of holes per million depth pixels [D]: the recording's 0.157 % of smooth pixels
+  /// in clusters of >= 20 px over their mean size of 57 px is 27.5; 36.6 is what gives those
+  /// figures through the same estimator (it misses clusters on the blocks it rejects, in the
+  /// recording as in the renderer). 0 = none (before issue 15).
+  double hole_cluster_rate = 36.6;
+  /// Pixels: a cluster is a disc of hole_cluster_min_pixels plus an exponential with mean
+  /// (hole_cluster_mean_pixels - min) [D: mean 57 px in the recording; min the cluster threshold].
+  double hole_cluster_min_pixels = 20.0;
+  double hole_cluster_mean_pixels = 57.0;
   /// Metres: neighbouring true depths differing by more than this are a depth edge [E].
   double edge_threshold = 0.05;
-  /// Pixels on the far side of a depth edge that may be invalid [E] (stereo matching fails
-  /// where its window straddles the edge).
-  int edge_width = 1;
-  /// Probability that each of those pixels is 0 [E].
-  double edge_invalid_probability = 0.5;
+  /// Pixels on each side of a depth edge (the far side only unless edge_near_side) that may
+  /// be invalid or flying (stereo matching fails where its window straddles the edge).
+  int edge_width = 2;
+  bool edge_near_side = true;  ///< The band is on the near side too [D]; false: far side only (before issue 15).
+  /// Probability that each of those pixels is 0 [D: fitted to the recording's step pixels,
+  /// 62 % invalid; before issue 15 0.5 [E]].
+  double edge_invalid_probability = 0.65;
+  /// Probability that each of those pixels is flying: its depth moved towards the other
+  /// side's by a uniform 25-75 % of the step (the recording's crossing pixels with depth are
+  /// mostly in the step's middle half) [D: fitted to its 24 % intermediate]. 0 = none.
+  double edge_flying_probability = 0.35;
   /// Depth is 0 where the right imager (one baseline to the right) cannot see what the left
   /// one does: the shadow left of near objects and the band at the image's left edge, as
   /// a D400's depth, referenced to its left imager, shows.
@@ -166,12 +197,25 @@ struct RenderConfig {
     v.value("light_direction", light_direction, Range{-10.0, 10.0}, "world frame, towards the light [x, y, z]");
     v.value("ambient", ambient, Range{0.0, 1.0}, "fraction of albedo on surfaces facing away from the light");
     v.value("color_noise", color_noise, Range{0.0, 50.0}, "DN, colour sensor noise sigma per channel");
-    v.value("depth_noise_scale", depth_noise_scale, Range{0.0, 100.0}, "scale of the D435 depth RMS model");
-    v.value("hole_probability", hole_probability, Range{0.0, 1.0}, "probability of a random depth hole per pixel");
+    v.value("depth_noise_scale", depth_noise_scale, Range{0.0, 100.0}, "scale of the D435 depth noise model");
+    v.value("depth_noise_in_disparity", depth_noise_in_disparity, "noise on the disparity (true) or on z (false)");
+    v.value("depth_subpixel_slope", depth_subpixel_slope, Range{0.0, 1.0},
+            "px of disparity RMS per m of range beyond depth_subpixel_knee, on top of camera.subpixel");
+    v.value("depth_subpixel_knee", depth_subpixel_knee, Range{0.0, 20.0}, "m, range up to which the subpixel is camera.subpixel");
+    v.value("depth_noise_correlation_px", depth_noise_correlation_px, Range{0.0, 20.0},
+            "px, Gaussian correlation of the depth noise; 0 = independent pixels");
+    v.value("disparity_step", disparity_step, Range{0.0, 1.0}, "px, disparity quantisation step; 0 = none");
+    v.value("hole_probability", hole_probability, Range{0.0, 1.0}, "probability of a lone random depth hole per pixel");
+    v.value("hole_cluster_rate", hole_cluster_rate, Range{0.0, 10000.0}, "clusters of depth holes per million pixels");
+    v.value("hole_cluster_min_pixels", hole_cluster_min_pixels, Range{1.0, 10000.0}, "px, smallest hole cluster");
+    v.value("hole_cluster_mean_pixels", hole_cluster_mean_pixels, Range{1.0, 10000.0}, "px, mean hole cluster area");
     v.value("edge_threshold", edge_threshold, Range{0.0, 10.0}, "m, depth step that makes a depth edge");
-    v.value("edge_width", edge_width, Range{0, 16}, "pixels, invalid band on the far side of a depth edge");
+    v.value("edge_width", edge_width, Range{0, 16}, "pixels, band beside a depth edge that may be invalid or flying");
+    v.value("edge_near_side", edge_near_side, "the edge band is on the near side too (else the far side only)");
     v.value("edge_invalid_probability", edge_invalid_probability, Range{0.0, 1.0},
             "probability an edge-band pixel is 0");
+    v.value("edge_flying_probability", edge_flying_probability, Range{0.0, 1.0},
+            "probability an edge-band pixel takes a depth between the two sides");
     v.value("stereo_occlusion", stereo_occlusion, "depth 0 where the right imager cannot see (shadows, left band)");
     v.value("sun_patches", sun_patches, Range{0, 100}, "sunlit felt patches (depth holes); 0 = off");
     v.value("sun_radius", sun_radius, Range{0.0, 5.0}, "m, radius of a sunlit patch");

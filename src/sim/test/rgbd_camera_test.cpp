@@ -1,3 +1,4 @@
+#include "gk/sim/depth_stats.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "scene_helpers.hpp"
 
@@ -16,8 +17,11 @@ SimConfig quietSim() {
   s.render.color_noise = 0.0;
   s.render.depth_noise_scale = 0.0;
   s.render.hole_probability = 0.0;
+  s.render.hole_cluster_rate = 0.0;
   s.render.edge_invalid_probability = 0.0;
+  s.render.edge_flying_probability = 0.0;
   s.render.stereo_occlusion = false;
+  s.render.disparity_step = 0.0;  // not random, but it moves depths off the true ones by up to half a step
   return s;
 }
 
@@ -158,11 +162,17 @@ void centralStats(const DepthImage& d, double& mean, double& sd, int& count) {
   sd = std::sqrt(s2 / count - mean * mean);
 }
 
-void expectNoiseMatchesModel(double distance) {
+// Per-pixel noise on a wall `distance` metres ahead: σ and mean of the central pixels over
+// four frames, against `expected_mm` and `mean_mm`, within 3 % and 0.5 mm.
+void expectNoise(const SimConfig& base, double distance, double expected_mm, double mean_mm) {
   CameraConfig cam;
-  SimConfig sim;
+  SimConfig sim = base;
   wallScene(distance, cam, sim);
   sim.render.hole_probability = 0.0;
+  sim.render.hole_cluster_rate = 0.0;
+  // Independent pixels: this checks the per-pixel σ (DepthNoiseIsSpatiallyCorrelated the rest),
+  // and the mean of correlated noise over the patch would wander by more than 0.5 mm.
+  sim.render.depth_noise_correlation_px = 0.0;
   const std::vector<BallState> none;
   D435Renderer r(cam, sim);
   Rng rng(3);
@@ -178,11 +188,23 @@ void expectNoiseMatchesModel(double distance) {
     sum_var += sd * sd;
     sum_mean += mean;
   }
-  // Intel's RMS plus the variance of rounding to 1 mm (1/12 mm^2).
-  const double rms_mm = 1000.0 * depthRms(cam, distance);
-  const double expected = std::sqrt(rms_mm * rms_mm + 1.0 / 12.0);
-  EXPECT_NEAR(std::sqrt(sum_var / frames), expected, 0.03 * expected);
-  EXPECT_NEAR(sum_mean / frames, 1000.0 * distance, 0.5);
+  EXPECT_NEAR(std::sqrt(sum_var / frames), expected_mm, 0.03 * expected_mm);
+  EXPECT_NEAR(sum_mean / frames, mean_mm, 0.5);
+}
+
+// The default model: disparity noise of camera.subpixel + slope * (z - knee) pixels, disparity
+// steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2); fB / (d + e) is biased by z σ_d^2 / d^2.
+void expectNoiseMatchesModel(double distance) {
+  const SimConfig sim;
+  const CameraConfig cam;
+  const RenderConfig& r = sim.render;
+  const double fB = cam.depth.fx * cam.baseline;
+  const double sub = cam.subpixel + r.depth_subpixel_slope * std::max(0.0, distance - r.depth_subpixel_knee);
+  const double var_d = sub * sub + r.disparity_step * r.disparity_step / 12.0;  // px^2
+  const double mm_per_px = 1000.0 * distance * distance / fB;
+  const double d = fB / distance;
+  expectNoise(sim, distance, std::sqrt(mm_per_px * mm_per_px * var_d + 1.0 / 12.0),
+              1000.0 * distance * (1.0 + var_d / (d * d)));
 }
 
 // A ball on the felt appears in both images where the pinhole model projects it, with radius f R / Z.
@@ -236,11 +258,131 @@ TEST(D435Renderer, DepthIsQuantisedToMillimetres) {
   EXPECT_NEAR(static_cast<double>(up) / n, 0.5, 0.05);
 }
 
-// Depth noise on a fronto-parallel wall at 1 m matches Intel's RMS model (4.1 mm at 640x480).
-TEST(D435Renderer, DepthNoiseMatchesIntelModelAt1m) { expectNoiseMatchesModel(1.0); }
+// Depth noise on a fronto-parallel wall at 1 m matches the fitted model (5.1 mm at 640x480).
+TEST(D435Renderer, DepthNoiseMatchesModelAt1m) { expectNoiseMatchesModel(1.0); }
 
-// Depth noise at 2 m matches Intel's RMS model (16 mm): it grows with Z squared.
-TEST(D435Renderer, DepthNoiseMatchesIntelModelAt2m) { expectNoiseMatchesModel(2.0); }
+// Depth noise at 2 m matches the fitted model (30 mm): Z squared times a subpixel growing with Z.
+TEST(D435Renderer, DepthNoiseMatchesModelAt2m) { expectNoiseMatchesModel(2.0); }
+
+// With the pre-issue-15 settings the noise is Intel's RMS model on z (16 mm at 2 m), unbiased.
+TEST(D435Renderer, LegacyDepthNoiseIsIntelModel) {
+  const SimConfig sim = test::legacyDepthSim();
+  const CameraConfig cam;
+  const double rms_mm = 1000.0 * depthRms(cam, 2.0);
+  expectNoise(sim, 2.0, std::sqrt(rms_mm * rms_mm + 1.0 / 12.0), 2000.0);
+}
+
+// The noise is correlated between neighbours as a Gaussian blur of σ_b pixels makes it
+// (lag-1 exp(-1 / (4 σ_b^2)) = 0.976 for 3.2 px), and independent with correlation 0.
+TEST(D435Renderer, DepthNoiseIsSpatiallyCorrelated) {
+  for (const double sb : {3.2, 0.0}) {
+    CameraConfig cam;
+    SimConfig sim;
+    wallScene(1.5, cam, sim);
+    sim.render.depth_noise_correlation_px = sb;
+    D435Renderer r(cam, sim);
+    Rng rng(11);
+    RgbdFrame a, b;
+    const std::vector<BallState> none;
+    r.render(sceneOf(none), 0.0, 0, rng, a);
+    r.render(sceneOf(none), 0.0, 1, rng, b);
+    DepthStatsOptions o;
+    o.bin_edges = {1.4, 1.6};
+    const DepthBinStats s = computeDepthStats({&a.depth, &b.depth}, cam.depth, a.depth_scale, o).bins[0];
+    ASSERT_GT(s.blocks, 100) << sb;
+    EXPECT_NEAR(s.lag1_temporal, sb > 0.0 ? std::exp(-1.0 / (4.0 * sb * sb)) : 0.0, 0.015) << sb;
+    // The ball-sized patch's mean keeps most of the σ when correlated, 1/sqrt(N) of it when not.
+    const double ratio = s.sigma_patch / s.sigma_temporal;
+    if (sb > 0.0) EXPECT_GT(ratio, 0.6);
+    else EXPECT_NEAR(ratio, 1.0 / std::sqrt(static_cast<double>(s.patch_pixels)), 0.03);
+  }
+}
+
+// Disparity comes in 1/32 px steps: every depth is fB / (k / 32) for an integer k, rounded to 1 mm.
+TEST(D435Renderer, DisparityIsQuantisedIn32ndsOfAPixel) {
+  CameraConfig cam;
+  cam.roll_deg = 10.0;  // every pixel a different depth
+  SimConfig sim = quietSim();
+  sim.render.disparity_step = 1.0 / 32.0;
+  const std::vector<BallState> none;
+  const RgbdFrame f = renderOnce(cam, sim, sceneOf(none));
+  const double fB = cam.depth.fx * cam.baseline;
+  int n = 0, moved = 0;
+  for (int v = 240; v < 480; v += 3)
+    for (int u = 0; u < 640; u += 3) {
+      const double z_mm = f.depth.at(u, v);
+      if (z_mm == 0.0) continue;
+      const double k = std::round(32.0 * fB / (z_mm / 1000.0));
+      ASSERT_NEAR(z_mm, 1000.0 * fB * 32.0 / k, 0.5 + 1e-3) << u << "," << v;
+      const double z_true = groundDepth(cam, u, v);
+      moved += std::abs(z_mm - 1000.0 * z_true) > 1.0 ? 1 : 0;
+      ++n;
+    }
+  ASSERT_GT(n, 5000);
+  EXPECT_GT(moved, 100);  // far away a step is several millimetres
+}
+
+// Hole clusters come at the configured rate and mean size.
+TEST(D435Renderer, HoleClustersAtConfiguredRateAndSize) {
+  CameraConfig cam;
+  SimConfig sim = quietSim();
+  wallScene(1.5, cam, sim);
+  sim.render.hole_cluster_rate = 100.0;  // per million pixels: ~31 a frame
+  D435Renderer r(cam, sim);
+  Rng rng(12);
+  const std::vector<BallState> none;
+  double fraction = 0.0, mean_size = 0.0, clustered = 0.0;
+  const int frames = 6;
+  for (int i = 0; i < frames; ++i) {
+    RgbdFrame f;
+    r.render(sceneOf(none), 0.0, i, rng, f);
+    DepthStatsOptions o;  // count holes everywhere on the wall, not only on blocks that are mostly valid
+    o.min_valid = 0.2;
+    o.hole_margin_blocks = 0;
+    const DepthStats s = computeDepthStats({&f.depth}, cam.depth, f.depth_scale, o);
+    fraction += s.hole_fraction / frames;
+    mean_size += s.hole_cluster_mean_pixels / frames;
+    clustered += s.hole_cluster_fraction / frames;
+  }
+  const RenderConfig& rc = sim.render;
+  EXPECT_NEAR(mean_size, rc.hole_cluster_mean_pixels, 0.15 * rc.hole_cluster_mean_pixels);
+  EXPECT_NEAR(fraction, rc.hole_cluster_rate * 1e-6 * rc.hole_cluster_mean_pixels,
+              0.2 * rc.hole_cluster_rate * 1e-6 * rc.hole_cluster_mean_pixels);
+  EXPECT_GT(clustered, 0.95);  // overlapping discs aside, every hole is in a cluster of >= 20
+}
+
+// Flying pixels: with edge_near_side the band lies on both sides of a ball's silhouette,
+// and only there do depths change; each takes a depth between the ball's and the felt's.
+TEST(D435Renderer, FlyingPixelsOnBothSidesOfAnEdge) {
+  const CameraConfig cam;
+  SimConfig sim = quietSim();
+  const std::vector<BallState> one{ballAt(BallColor::Blue, 1.0, 0.0)};
+  const std::vector<BallState> none;
+  const RgbdFrame empty = renderOnce(cam, sim, sceneOf(none));
+  const RgbdFrame clean = renderOnce(cam, sim, sceneOf(one));
+  sim.render.edge_width = 2;
+  sim.render.edge_near_side = true;
+  sim.render.edge_invalid_probability = 0.0;
+  sim.render.edge_flying_probability = 1.0;
+  const RgbdFrame fly = renderOnce(cam, sim, sceneOf(one));
+  const auto isBall = [&](int u, int v) { return clean.depth.at(u, v) != empty.depth.at(u, v); };
+  const auto nearEdge = [&](int u, int v) {
+    for (int k = -2; k <= 2; ++k)
+      if (isBall(u + k, v) != isBall(u, v) || isBall(u, v + k) != isBall(u, v)) return true;
+    return false;
+  };
+  int on_ball = 0, off_ball = 0;
+  for (int v = 3; v + 3 < 480; ++v)
+    for (int u = 3; u + 3 < 640; ++u) {
+      if (fly.depth.at(u, v) == clean.depth.at(u, v)) continue;
+      EXPECT_TRUE(nearEdge(u, v)) << u << "," << v;
+      (isBall(u, v) ? on_ball : off_ball) += 1;
+      EXPECT_GT(fly.depth.at(u, v), 1000);  // between the ball (~1.1 m away) and the felt behind it (< 1.7 m)
+      EXPECT_LT(fly.depth.at(u, v), 1700);
+    }
+  EXPECT_GT(on_ball, 10);
+  EXPECT_GT(off_ball, 10);
+}
 
 // Random holes appear at the configured rate among pixels that would have depth.
 TEST(D435Renderer, HolesAtConfiguredRate) {
@@ -320,6 +462,9 @@ TEST(D435Renderer, EdgePixelsAroundBallInvalidated) {
   const std::vector<BallState> one{ballAt(BallColor::Blue, 1.0, 0.0)};
   const RgbdFrame empty = renderOnce(cam, sim, sceneOf(none));
   const RgbdFrame clean = renderOnce(cam, sim, sceneOf(one));
+  // The far-side band alone, one pixel wide (edge_near_side and flying pixels have their own test).
+  sim.render.edge_width = 1;
+  sim.render.edge_near_side = false;
   sim.render.edge_invalid_probability = 1.0;
   const RgbdFrame edged = renderOnce(cam, sim, sceneOf(one));
   const DepthImage& e = edged.depth;

@@ -22,4 +22,28 @@ inline Scene sceneOf(const std::vector<BallState>& balls, std::vector<GroundBox>
   return s;
 }
 
+/// The rendered D435's depth as it was before issue 15 (Intel's constant-subpixel noise on z,
+/// independent per pixel, no disparity steps, 0.5 % lone holes, a 1-pixel far-side edge band
+/// at probability 0.5): for tests about something other than the camera's realism, whose
+/// bounds were set on that camera.
+inline void legacyDepth(SimConfig& sim) {
+  RenderConfig& r = sim.render;
+  r.depth_noise_in_disparity = false;
+  r.depth_subpixel_slope = 0.0;
+  r.depth_noise_correlation_px = 0.0;
+  r.disparity_step = 0.0;
+  r.hole_probability = 0.005;
+  r.hole_cluster_rate = 0.0;
+  r.edge_width = 1;
+  r.edge_near_side = false;
+  r.edge_invalid_probability = 0.5;
+  r.edge_flying_probability = 0.0;
+}
+
+inline SimConfig legacyDepthSim() {
+  SimConfig s;
+  legacyDepth(s);
+  return s;
+}
+
 } // namespace gk::test
