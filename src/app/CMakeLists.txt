@@ -41,6 +41,23 @@ if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(o
 ]] $<TARGET_FILE:goalkeeper> ${bench_keys})
   set_tests_properties(bench_vision_smoke PROPERTIES TIMEOUT 120)
 
+  # `bench camera-model` on the real recording writes its table's JSON (skipped, exit 77,
+  # when shared/data is absent); the figures themselves are CameraRealism's business.
+  add_test(NAME bench_camera_model_smoke
+           COMMAND bash -c [[
+set -eu
+bag="$1/data/realsense/single_depth_color_640x480.bag"
+[ -f "$bag" ] || { echo "skipped: no real recording at $bag"; exit 77; }
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+"$0" bench camera-model --bag "$bag" --json "$out" | grep -q "checks,"
+for key in real rendered checks statistic sigma_temporal_mm lag1_temporal sigma_patch_mm hole_fraction edges failed; do
+  grep -q "\"$key\"" "$out" || { echo "bench camera-model JSON lacks \"$key\""; exit 1; }
+done
+if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$out"; fi
+]] $<TARGET_FILE:goalkeeper> ${PROJECT_SOURCE_DIR}/../shared)
+  set_tests_properties(bench_camera_model_smoke PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
   # `bench planner` runs and writes the JSON the issue asks for; `eval-prediction` scores a
   # generated track and names a malformed one by file and line.
   add_test(NAME bench_planner_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/planner_cli_test.sh $<TARGET_FILE:goalkeeper>)
