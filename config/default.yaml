@@ -316,6 +316,10 @@ sim:
     edge_near_side: true  # the edge band is on the near side too (else the far side only)
     edge_invalid_probability: 0.65  # probability an edge-band pixel is 0
     edge_flying_probability: 0.35  # probability an edge-band pixel takes a depth between the two sides
+    depth_exposure: 0.00645  # s, depth global-shutter exposure (motion blur)
+    color_exposure: 0.0166  # s, colour exposure per row (motion blur)
+    color_readout: 0.015  # s, colour rolling shutter, top row to bottom row; 0 = global
+    motion_samples: 8  # instants per exposure for moving balls; 1 = no blur
     stereo_occlusion: true  # depth 0 where the right imager cannot see (shadows, left band)
     sun_patches: 0  # sunlit felt patches (depth holes); 0 = off
     sun_radius: 0.25  # m, radius of a sunlit patch

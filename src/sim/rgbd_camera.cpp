@@ -156,6 +156,7 @@ struct D435Renderer::Impl {
 
   struct BallObj {
     Vec3 c_W;
+    Vec3 v_W;  // m/s
     std::uint8_t material;
     PixelRect rect[2];
   };
@@ -200,6 +201,10 @@ struct D435Renderer::Impl {
   static constexpr int kTile = 1 << kTileBits;
   std::vector<float> noise_tile;
   std::vector<float> row_bgr;      // one colour row before noise, DN
+  std::vector<float> row_alpha;    // colour: the front surface's coverage over the exposure (1 unless a moving ball)
+  std::vector<std::uint8_t> row_bg_mat;  // and what a partly covering ball lets through
+  std::vector<float> row_bg_shade;
+  std::vector<int> row_partial;    // the colour row's pixels a moving ball covered for part of the exposure
   std::vector<float> row_noise;    // its noise, DN
 
   Impl(const CameraConfig& cam, const SimConfig& sim) : camera(cam), cfg(sim.render) {
@@ -260,6 +265,9 @@ struct D435Renderer::Impl {
     row_id.resize(w);
     row_shade.resize(w);
     row_bgr.resize(3u * w);
+    row_alpha.resize(w);
+    row_bg_mat.resize(w);
+    row_bg_shade.resize(w);
     row_noise.resize(3u * w);
   }
 
@@ -348,6 +356,14 @@ struct D435Renderer::Impl {
     return static_cast<float>(cfg.ambient + (1.0 - cfg.ambient) * std::max(0.0, n_W.dot(light_W)));
   }
 
+  // Seconds from t_exposure to the earliest / latest instant imager `which` renders a moving
+  // ball at (half the exposure, and half the rolling shutter's read-out for colour).
+  double maxOffset(int which) const {
+    if (cfg.motion_samples <= 1 && (which == 0 || cfg.color_readout == 0.0)) return 0.0;
+    const double e = cfg.motion_samples > 1 ? 0.5 * (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
+    return e + (which == 1 ? 0.5 * cfg.color_readout : 0.0);
+  }
+
   // Per frame: the scene's balls and boxes with their pixel bounds in both imagers.
   void prepare(const Scene& scene) {
     balls.clear();
@@ -358,12 +374,15 @@ struct D435Renderer::Impl {
         if (!onFelt(b.fate)) continue;
         BallObj o;
         o.c_W = Vec3(b.p.x(), b.p.y(), R);
+        o.v_W = Vec3(b.v.x(), b.v.y(), 0.0);
         o.material = static_cast<std::uint8_t>(kBall + static_cast<int>(b.color));
         for (int i = 0; i < 2; ++i) {
-          const Vec3 c_I = imagers[i].X_IW * o.c_W;
-          std::array<Vec3, 8> corners;
-          for (std::size_t k = 0; k < 8; ++k)
-            corners[k] = c_I + Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
+          // Its cube at the earliest and latest instants the imager renders it at.
+          const Vec3 reach_W = o.v_W * maxOffset(i);
+          std::array<Vec3, 16> corners;
+          for (std::size_t k = 0; k < 16; ++k)
+            corners[k] = imagers[i].X_IW * (o.c_W + ((k & 8u) ? reach_W : Vec3(-reach_W))) +
+                         imagers[i].X_IW.linear() * Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
           o.rect[i] = projectedBounds(corners, imagers[i].K);
         }
         balls.push_back(o);
@@ -411,7 +430,63 @@ struct D435Renderer::Impl {
 
   // Casts row v of imager `which`: depth t (metres; +inf: no hit), material, surface id and,
   // for balls and the arm, the Lambertian shading factor.
-  void castRow(int which, int v, float* t_out, std::uint8_t* mat_out, std::uint16_t* id_out, float* shade_out) const {
+  static constexpr int kMaxSamples = 64;
+
+  // A moving ball in one row: the sphere at `samples` instants tau_row + exposure * ((k + 0.5)
+  // / samples - 0.5) from t_exposure. Depth: the pixel shows the ball if it covers it at half
+  // of them or more, at their mean depth. Colour: the ball at its coverage over what is behind.
+  [[gnu::noinline]] void castMovingBall(const BallObj& b, std::uint16_t ball_id, const Vec3& o, const Vec3& row, const PixelRect& r,
+                      int samples, double exposure, double tau_row, bool depth, float* t_out, std::uint8_t* mat_out,
+                      std::uint16_t* id_out, float* shade_out, float* alpha_out, std::uint8_t* bg_mat_out,
+                      float* bg_shade_out, std::vector<int>* partial) const {
+    const double R = ballRadius;
+    std::array<Vec3, kMaxSamples> m;
+    std::array<double, kMaxSamples> k2;
+    for (int k = 0; k < samples; ++k) {
+      const double tau = tau_row + exposure * ((k + 0.5) / samples - 0.5);
+      m[static_cast<std::size_t>(k)] = o - (b.c_W + tau * b.v_W);
+      k2[static_cast<std::size_t>(k)] = m[static_cast<std::size_t>(k)].squaredNorm() - R * R;
+    }
+    const Imager& im = imagers[depth ? 0 : 1];
+    for (int u = r.u0; u <= r.u1; ++u) {
+      const Vec3 d = im.col_term[static_cast<std::size_t>(u)] + row;
+      const double a = d.squaredNorm();
+      const double behind = static_cast<double>(t_out[u]);
+      int hits = 0;
+      double t_sum = 0.0, t_near = kInf, shade_sum = 0.0;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(samples); ++k) {
+        const double bb = m[k].dot(d);
+        const double disc = bb * bb - a * k2[k];
+        if (disc < 0.0) continue;
+        const double t = (-bb - std::sqrt(disc)) / a;
+        if (t <= 0.0 || t >= behind) continue;
+        ++hits;
+        t_sum += t;
+        t_near = std::min(t_near, t);
+        shade_sum += static_cast<double>(lambert((m[k] + t * d) / R));
+      }
+      if (hits == 0 || (depth && 2 * hits < samples)) continue;
+      if (alpha_out != nullptr) {
+        alpha_out[u] = static_cast<float>(hits) / static_cast<float>(samples);
+        bg_mat_out[u] = mat_out[u];
+        bg_shade_out[u] = shade_out[u];
+        if (hits < samples) partial->push_back(u);
+      }
+      t_out[u] = static_cast<float>(depth ? t_sum / hits : t_near);
+      mat_out[u] = b.material;
+      id_out[u] = ball_id;
+      shade_out[u] = static_cast<float>(shade_sum / hits);
+    }
+  }
+
+  // One row of imager `which`. With alpha_out (colour), a moving ball's pixel records its
+  // coverage over the exposure and what it lets through in alpha_out, bg_mat_out, bg_shade_out.
+  // Those pixels are listed in `partial` (alpha_out is only meaningful there: a surface drawn
+  // over one later sets it back to 1).
+  void castRow(int which, int v, float* t_out, std::uint8_t* mat_out, std::uint16_t* id_out, float* shade_out,
+               float* alpha_out = nullptr, std::uint8_t* bg_mat_out = nullptr, float* bg_shade_out = nullptr,
+               std::vector<int>* partial = nullptr) const {
+    if (partial != nullptr) partial->clear();
     const Imager& im = imagers[which];
     const Vec3& o = im.o_W;
     const Vec3& row = im.row_term[static_cast<std::size_t>(v)];
@@ -446,6 +521,7 @@ struct D435Renderer::Impl {
         id_out[u] = t_row[u] < kInfF ? kGroundId : std::uint16_t{0};
         shade_out[u] = 1.0f;
       }
+
     }
     // Sunlit felt.
     if (!sun_centers.empty()) {
@@ -478,10 +554,19 @@ struct D435Renderer::Impl {
     // Balls, within their projected bounds only.
     const double R = ballRadius;
     std::uint16_t object_id = kObjectId;
+    const int samples = std::clamp(cfg.motion_samples, 1, kMaxSamples);
+    const double exposure = samples > 1 ? (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
+    const double tau_row =
+        which == 1 && im.K.height > 1 ? cfg.color_readout * (static_cast<double>(v) / (im.K.height - 1) - 0.5) : 0.0;
     for (const BallObj& b : balls) {
       const std::uint16_t ball_id = object_id++;
       const PixelRect& r = b.rect[which];
       if (v < r.v0 || v > r.v1) continue;
+      if (b.v_W.squaredNorm() > 0.0 && (exposure > 0.0 || tau_row != 0.0)) {
+        castMovingBall(b, ball_id, o, row, r, samples, exposure, tau_row, which == 0, t_out, mat_out, id_out, shade_out,
+                       alpha_out, bg_mat_out, bg_shade_out, partial);
+        continue;
+      }
       const Vec3 m = o - b.c_W;
       const double k = m.squaredNorm() - R * R;
       for (int u = r.u0; u <= r.u1; ++u) {
@@ -496,6 +581,7 @@ struct D435Renderer::Impl {
         mat_out[u] = b.material;
         id_out[u] = ball_id;
         shade_out[u] = lambert((m + t * d) / R);
+        if (alpha_out != nullptr) alpha_out[u] = 1.0f;
       }
     }
     // Arm boxes (slab method in the box's frame), within their projected bounds.
@@ -538,6 +624,7 @@ struct D435Renderer::Impl {
         mat_out[u] = kArm;
         id_out[u] = box_id;
         shade_out[u] = lambert(n_W);
+        if (alpha_out != nullptr) alpha_out[u] = 1.0f;
       }
     }
   }
@@ -757,13 +844,23 @@ struct D435Renderer::Impl {
     float* __restrict f = row_bgr.data();
     float* __restrict e = row_noise.data();
     for (int v = 0; v < H; ++v) {
-      castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data());
+      castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data(), row_alpha.data(), row_bg_mat.data(),
+              row_bg_shade.data(), &row_partial);
       for (int u = 0; u < W; ++u) {
         const auto& c = base_bgr[row_mat[static_cast<std::size_t>(u)]];
         const float s = row_shade[static_cast<std::size_t>(u)];
         f[3 * u] = c[0] * s;
         f[3 * u + 1] = c[1] * s;
         f[3 * u + 2] = c[2] * s;
+      }
+      // Where a moving ball covered a pixel for part of the exposure: its colour over what it passed.
+      for (const int u : row_partial) {
+        const std::size_t i = static_cast<std::size_t>(u);
+        const float a = row_alpha[i];
+        if (a >= 1.0f) continue;  // drawn over since
+        const auto& cb = base_bgr[row_bg_mat[i]];
+        const float sb = row_bg_shade[i];
+        for (std::size_t ch = 0; ch < 3; ++ch) f[3 * i + ch] = a * f[3 * i + ch] + (1.0f - a) * (cb[ch] * sb);
       }
       drawTable(e, n, color_noise_table.data(), bits);
       std::uint8_t* __restrict px = out.at(0, v);

@@ -167,6 +167,20 @@ struct RenderConfig {
   /// side's by a uniform 25-75 % of the step (the recording's crossing pixels with depth are
   /// mostly in the step's middle half) [D: fitted to its 24 % intermediate]. 0 = none.
   double edge_flying_probability = 0.35;
+  /// Seconds: the depth imagers' global-shutter exposure, centred on the frame's t_exposure;
+  /// a moving ball is rendered at motion_samples instants across it [D: 6.45 ms in the real
+  /// recording's metadata]. A depth pixel shows the ball if the ball covers it for at least
+  /// half of them, at their mean depth [E: what a stereo match of the smear settles on].
+  double depth_exposure = 0.00645;
+  /// Seconds: the colour camera's exposure per row [D: 16.6 ms, auto exposure, in the
+  /// recording's metadata]; a pixel's colour is the average over the instants.
+  double color_exposure = 0.0166;
+  /// Seconds from the top row's exposure to the bottom row's (the OV2740's rolling shutter),
+  /// centred on t_exposure [E: at 60 fps the read-out spans most of the 16.7 ms frame]. 0 = global.
+  double color_readout = 0.015;
+  /// Instants per exposure at which moving balls are rendered [E: 8 keeps a 4 m/s ball's
+  /// 66 mm colour smear in steps of 8 mm]. 1 = no motion blur (before issue 15).
+  int motion_samples = 8;
   /// Depth is 0 where the right imager (one baseline to the right) cannot see what the left
   /// one does: the shadow left of near objects and the band at the image's left edge, as
   /// a D400's depth, referenced to its left imager, shows.
@@ -216,6 +230,10 @@ struct RenderConfig {
             "probability an edge-band pixel is 0");
     v.value("edge_flying_probability", edge_flying_probability, Range{0.0, 1.0},
             "probability an edge-band pixel takes a depth between the two sides");
+    v.value("depth_exposure", depth_exposure, Range{0.0, 0.1}, "s, depth global-shutter exposure (motion blur)");
+    v.value("color_exposure", color_exposure, Range{0.0, 0.1}, "s, colour exposure per row (motion blur)");
+    v.value("color_readout", color_readout, Range{0.0, 0.1}, "s, colour rolling shutter, top row to bottom row; 0 = global");
+    v.value("motion_samples", motion_samples, Range{1, 64}, "instants per exposure for moving balls; 1 = no blur");
     v.value("stereo_occlusion", stereo_occlusion, "depth 0 where the right imager cannot see (shadows, left band)");
     v.value("sun_patches", sun_patches, Range{0, 100}, "sunlit felt patches (depth holes); 0 = off");
     v.value("sun_radius", sun_radius, Range{0.0, 5.0}, "m, radius of a sunlit patch");

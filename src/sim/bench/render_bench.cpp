@@ -1,6 +1,6 @@
 // Milliseconds per rendered D435 frame (640x480 colour + 640x480 depth by default), the
-// median over 200 frames after a warm-up, on the report's scene: three balls on the felt
-// and the arm in front of the goal. A 60 fps simulation needs well under 16.7 ms.
+// median over 200 frames after a warm-up, on the report's scene: three balls rolling on the
+// felt and the arm in front of the goal. A 60 fps simulation needs well under 16.7 ms.
 // Prints wall-clock and thread CPU time: on a shared machine the CPU time, and its best
 // frame, are the figures that other processes inflate least.
 #include <time.h>
@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
   balls[1].p = Vec2(1.6, -0.3);
   balls[2].color = BallColor::Orange;
   balls[2].p = Vec2(2.4, 0.05);
+  // Rolling towards the goal, so that the exposure's motion samples are paid for as in a match.
+  balls[0].v = Vec2(-2.0, 0.3);
+  balls[1].v = Vec2(-3.0, 0.5);
+  balls[2].v = Vec2(-4.0, 0.0);
   Scene scene;
   scene.balls = &balls;
   scene.ball_radius = sim.ball.radius;

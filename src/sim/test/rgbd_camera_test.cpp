@@ -675,3 +675,101 @@ TEST(D435Renderer, FillsMetadataAndReusesBuffers) {
 
 } // namespace
 } // namespace gk
+
+namespace gk {
+namespace {
+
+// Colour pixels that differ from the empty scene's, per row: first and last column, -1 if none.
+struct RowSpan {
+  int u0 = -1, u1 = -1;
+};
+std::vector<RowSpan> colorSpans(const RgbdFrame& with, const RgbdFrame& empty) {
+  std::vector<RowSpan> spans(static_cast<std::size_t>(with.color.height));
+  for (int v = 0; v < with.color.height; ++v)
+    for (int u = 0; u < with.color.width; ++u) {
+      const std::uint8_t* a = with.color.at(u, v);
+      const std::uint8_t* b = empty.color.at(u, v);
+      if (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) < 3) continue;
+      RowSpan& s = spans[static_cast<std::size_t>(v)];
+      if (s.u0 < 0) s.u0 = u;
+      s.u1 = u;
+    }
+  return spans;
+}
+
+// Pixels per second a ball at p_W moving at v_W crosses in imager (K, X_WI).
+double pixelSpeed(const Intrinsics& K, const Iso3& X_WI, const Vec3& p_W, const Vec3& v_W) {
+  const Iso3 X_IW = X_WI.inverse();
+  const double dt = 1e-3;
+  return (K.project(X_IW * (p_W + dt * v_W)) - K.project(X_IW * p_W)).norm() / dt;
+}
+
+// A ball crossing the view at 4 m/s is smeared in colour over the exposure (its widest row
+// longer by the distance it moves in color_exposure), while its depth silhouette (covered
+// for half the depth exposure or more) keeps its size, centred where it is at mid-exposure.
+TEST(D435Renderer, MovingBallIsSmearedOverTheExposure) {
+  const CameraConfig cam;
+  SimConfig sim = quietSim();
+  sim.render.color_readout = 0.0;  // the blur alone
+  std::vector<BallState> still{ballAt(BallColor::Green, 1.0, 0.0)};
+  std::vector<BallState> moving = still;
+  moving[0].v = Vec2(0.0, 4.0);
+  const std::vector<BallState> none;
+  const RgbdFrame empty = renderOnce(cam, sim, sceneOf(none));
+  const RgbdFrame a = renderOnce(cam, sim, sceneOf(still));
+  const RgbdFrame b = renderOnce(cam, sim, sceneOf(moving));
+  const auto widest = [](const std::vector<RowSpan>& spans) {
+    int w = 0;
+    for (const RowSpan& s : spans) w = std::max(w, s.u0 < 0 ? 0 : s.u1 - s.u0 + 1);
+    return w;
+  };
+  const Vec3 c_W(1.0, 0.0, sim.ball.radius);
+  const double smear_px = pixelSpeed(cam.color, cam.X_W_color(), c_W, Vec3(0.0, 4.0, 0.0)) * sim.render.color_exposure;
+  ASSERT_GT(smear_px, 20.0);
+  // The first and last instants are half a sample in from the exposure's ends.
+  const double sampled = smear_px * (1.0 - 1.0 / sim.render.motion_samples);
+  EXPECT_NEAR(widest(colorSpans(b, empty)) - widest(colorSpans(a, empty)), sampled, 3.0);
+
+  const Blob da = depthDiff(a.depth, empty.depth);
+  const Blob db = depthDiff(b.depth, empty.depth);
+  EXPECT_NEAR(db.pixels, da.pixels, 0.15 * da.pixels);
+  EXPECT_NEAR(db.u, da.u, 0.5);
+  EXPECT_NEAR(db.v, da.v, 0.5);
+}
+
+// The colour camera's rolling shutter: rows lower in the image are exposed later, so a ball
+// crossing the view leans, its rows' centres moving by pixel speed * color_readout / (H - 1)
+// per row.
+TEST(D435Renderer, RollingShutterSkewsAMovingBall) {
+  const CameraConfig cam;
+  SimConfig sim = quietSim();
+  sim.render.motion_samples = 1;  // the skew alone
+  sim.render.color_readout = 0.015;
+  std::vector<BallState> moving{ballAt(BallColor::Orange, 0.8, 0.0)};
+  moving[0].v = Vec2(0.0, 4.0);  // towards +y_W: leftwards in the image
+  const std::vector<BallState> none;
+  const RgbdFrame empty = renderOnce(cam, sim, sceneOf(none));
+  const RgbdFrame b = renderOnce(cam, sim, sceneOf(moving));
+  const std::vector<RowSpan> spans = colorSpans(b, empty);
+  // Least-squares slope of the rows' centres against the row.
+  double n = 0, sv = 0, su = 0, svv = 0, svu = 0;
+  for (int v = 0; v < b.color.height; ++v) {
+    const RowSpan& s = spans[static_cast<std::size_t>(v)];
+    if (s.u0 < 0 || s.u1 - s.u0 < 10) continue;  // the ball's ends are a few pixels wide and lean less
+    const double uc = 0.5 * (s.u0 + s.u1);
+    n += 1;
+    sv += v;
+    su += uc;
+    svv += static_cast<double>(v) * v;
+    svu += v * uc;
+  }
+  ASSERT_GT(n, 12);
+  const double slope = (n * svu - sv * su) / (n * svv - sv * sv);
+  const Vec3 c_W(0.8, 0.0, sim.ball.radius);
+  const double expected = -pixelSpeed(cam.color, cam.X_W_color(), c_W, Vec3(0.0, 4.0, 0.0)) *
+                          sim.render.color_readout / (cam.color.height - 1);
+  EXPECT_NEAR(slope, expected, 0.2 * std::abs(expected));
+}
+
+} // namespace
+} // namespace gk
