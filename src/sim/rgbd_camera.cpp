@@ -156,6 +156,7 @@ struct D435Renderer::Impl {
 
   struct BallObj {
     Vec3 c_W;
+    Vec3 v_W;  // m/s
     std::uint8_t material;
     PixelRect rect[2];
   };
@@ -193,7 +194,17 @@ struct D435Renderer::Impl {
   std::vector<float> row_shade;
   std::vector<std::size_t> edge_pixels;  // marked as near a depth edge, in marking order
   std::vector<float> depth_noise;  // standard normal draws, one per depth pixel
+  std::vector<float> edge_other;   // per edge_pixels entry: the true depth across the edge
+  // Spatially correlated unit-variance noise, kTile x kTile, periodic: each frame reads a
+  // window at a random offset and sign (empty: independent per-pixel noise).
+  static constexpr int kTileBits = 10;
+  static constexpr int kTile = 1 << kTileBits;
+  std::vector<float> noise_tile;
   std::vector<float> row_bgr;      // one colour row before noise, DN
+  std::vector<float> row_alpha;    // colour: the front surface's coverage over the exposure (1 unless a moving ball)
+  std::vector<std::uint8_t> row_bg_mat;  // and what a partly covering ball lets through
+  std::vector<float> row_bg_shade;
+  std::vector<int> row_partial;    // the colour row's pixels a moving ball covered for part of the exposure
   std::vector<float> row_noise;    // its noise, DN
 
   Impl(const CameraConfig& cam, const SimConfig& sim) : camera(cam), cfg(sim.render) {
@@ -237,6 +248,9 @@ struct D435Renderer::Impl {
     for (std::size_t i = 0; i < kNormalTable; ++i)
       color_noise_table[i] = static_cast<float>(cfg.color_noise) * normal_table[i];
     depth_k = cfg.depth_noise_scale * depthRms(camera, 1.0);
+    if (cfg.hole_cluster_mean_pixels < cfg.hole_cluster_min_pixels)
+      throw std::invalid_argument("sim.render.hole_cluster_mean_pixels must be at least hole_cluster_min_pixels");
+    if (cfg.depth_noise_correlation_px > 0.0) makeNoiseTile(static_cast<std::uint64_t>(sim.seed));
     fB = camera.depth.fx * camera.baseline;
 
     const std::size_t n = static_cast<std::size_t>(camera.depth.width) * static_cast<std::size_t>(camera.depth.height);
@@ -251,7 +265,73 @@ struct D435Renderer::Impl {
     row_id.resize(w);
     row_shade.resize(w);
     row_bgr.resize(3u * w);
+    row_alpha.resize(w);
+    row_bg_mat.resize(w);
+    row_bg_shade.resize(w);
     row_noise.resize(3u * w);
+  }
+
+  // White noise (from the run's seed) blurred by a Gaussian of depth_noise_correlation_px,
+  // periodic so that windows may wrap, rescaled to unit variance. A frame costs a copy of a
+  // window; a 1024 x 1024 tile has room for ~3000 independent 20-pixel patches per axis pair.
+  void makeNoiseTile(std::uint64_t seed) {
+    const double sb = cfg.depth_noise_correlation_px;
+    const int rad = static_cast<int>(std::ceil(4.0 * sb));
+    std::vector<float> kern(static_cast<std::size_t>(2 * rad + 1));
+    for (int k = -rad; k <= rad; ++k)
+      kern[static_cast<std::size_t>(k + rad)] = static_cast<float>(std::exp(-0.5 * k * k / (sb * sb)));
+    const std::size_t T = kTile;
+    const std::size_t n = T * T;
+    std::vector<float> white(n), tmp(n);
+    Rng rng = Rng::stream(seed, 0x44455054484E4F49ull);  // "DEPTHNOI"
+    for (std::size_t i = 0; i < n; i += 4) {  // n is a multiple of 4
+      const std::uint64_t r = rng.next();
+      for (std::size_t j = 0; j < 4; ++j) white[i + j] = normal_table[(r >> (16 * j)) & (kNormalTable - 1)];
+    }
+    const std::size_t mask = T - 1;
+    for (std::size_t v = 0; v < T; ++v)
+      for (std::size_t u = 0; u < T; ++u) {
+        float acc = 0.0f;
+        for (int k = -rad; k <= rad; ++k)
+          acc += kern[static_cast<std::size_t>(k + rad)] * white[v * T + ((u + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask)];
+        tmp[v * T + u] = acc;
+      }
+    noise_tile.assign(n, 0.0f);
+    for (int k = -rad; k <= rad; ++k) {
+      const float w = kern[static_cast<std::size_t>(k + rad)];
+      for (std::size_t v = 0; v < T; ++v) {
+        const float* src = tmp.data() + ((v + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask) * T;
+        float* dst = noise_tile.data() + v * T;
+        for (std::size_t u = 0; u < T; ++u) dst[u] += w * src[u];
+      }
+    }
+    double sum_sq = 0.0;
+    for (const float x : noise_tile) sum_sq += static_cast<double>(x) * static_cast<double>(x);
+    const float scale = static_cast<float>(1.0 / std::sqrt(sum_sq / static_cast<double>(n)));
+    for (float& x : noise_tile) x *= scale;
+  }
+
+  // depth_noise from the tile: a window at a random offset, random sign.
+  void tileNoise(Rng& bits) {
+    const std::uint64_t r = bits.next();
+    const std::size_t T = kTile, mask = T - 1;
+    const std::size_t ox = r & mask, oy = (r >> kTileBits) & mask;
+    const float sign = ((r >> (2 * kTileBits)) & 1u) ? -1.0f : 1.0f;
+    const std::size_t W = static_cast<std::size_t>(camera.depth.width), H = static_cast<std::size_t>(camera.depth.height);
+    for (std::size_t v = 0; v < H; ++v) {
+      const float* row = noise_tile.data() + ((v + oy) & mask) * T;
+      float* dst = depth_noise.data() + v * W;
+      // Two contiguous runs (the window may wrap), so that the copy vectorises.
+      std::size_t u = 0;
+      while (u < W) {
+        const std::size_t start = (u + ox) & mask;
+        const std::size_t len = std::min(W - u, T - start);
+        const float* __restrict src = row + start;
+        float* __restrict out = dst + u;
+        for (std::size_t k = 0; k < len; ++k) out[k] = sign * src[k];
+        u += len;
+      }
+    }
   }
 
   static void setupImager(Imager& im, const Intrinsics& K, const Iso3& X_WI) {
@@ -276,6 +356,14 @@ struct D435Renderer::Impl {
     return static_cast<float>(cfg.ambient + (1.0 - cfg.ambient) * std::max(0.0, n_W.dot(light_W)));
   }
 
+  // Seconds from t_exposure to the earliest / latest instant imager `which` renders a moving
+  // ball at (half the exposure, and half the rolling shutter's read-out for colour).
+  double maxOffset(int which) const {
+    if (cfg.motion_samples <= 1 && (which == 0 || cfg.color_readout == 0.0)) return 0.0;
+    const double e = cfg.motion_samples > 1 ? 0.5 * (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
+    return e + (which == 1 ? 0.5 * cfg.color_readout : 0.0);
+  }
+
   // Per frame: the scene's balls and boxes with their pixel bounds in both imagers.
   void prepare(const Scene& scene) {
     balls.clear();
@@ -286,12 +374,15 @@ struct D435Renderer::Impl {
         if (!onFelt(b.fate)) continue;
         BallObj o;
         o.c_W = Vec3(b.p.x(), b.p.y(), R);
+        o.v_W = Vec3(b.v.x(), b.v.y(), 0.0);
         o.material = static_cast<std::uint8_t>(kBall + static_cast<int>(b.color));
         for (int i = 0; i < 2; ++i) {
-          const Vec3 c_I = imagers[i].X_IW * o.c_W;
-          std::array<Vec3, 8> corners;
-          for (std::size_t k = 0; k < 8; ++k)
-            corners[k] = c_I + Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
+          // Its cube at the earliest and latest instants the imager renders it at.
+          const Vec3 reach_W = o.v_W * maxOffset(i);
+          std::array<Vec3, 16> corners;
+          for (std::size_t k = 0; k < 16; ++k)
+            corners[k] = imagers[i].X_IW * (o.c_W + ((k & 8u) ? reach_W : Vec3(-reach_W))) +
+                         imagers[i].X_IW.linear() * Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
           o.rect[i] = projectedBounds(corners, imagers[i].K);
         }
         balls.push_back(o);
@@ -339,7 +430,63 @@ struct D435Renderer::Impl {
 
   // Casts row v of imager `which`: depth t (metres; +inf: no hit), material, surface id and,
   // for balls and the arm, the Lambertian shading factor.
-  void castRow(int which, int v, float* t_out, std::uint8_t* mat_out, std::uint16_t* id_out, float* shade_out) const {
+  static constexpr int kMaxSamples = 64;
+
+  // A moving ball in one row: the sphere at `samples` instants tau_row + exposure * ((k + 0.5)
+  // / samples - 0.5) from t_exposure. Depth: the pixel shows the ball if it covers it at half
+  // of them or more, at their mean depth. Colour: the ball at its coverage over what is behind.
+  [[gnu::noinline]] void castMovingBall(const BallObj& b, std::uint16_t ball_id, const Vec3& o, const Vec3& row, const PixelRect& r,
+                      int samples, double exposure, double tau_row, bool depth, float* t_out, std::uint8_t* mat_out,
+                      std::uint16_t* id_out, float* shade_out, float* alpha_out, std::uint8_t* bg_mat_out,
+                      float* bg_shade_out, std::vector<int>* partial) const {
+    const double R = ballRadius;
+    std::array<Vec3, kMaxSamples> m;
+    std::array<double, kMaxSamples> k2;
+    for (int k = 0; k < samples; ++k) {
+      const double tau = tau_row + exposure * ((k + 0.5) / samples - 0.5);
+      m[static_cast<std::size_t>(k)] = o - (b.c_W + tau * b.v_W);
+      k2[static_cast<std::size_t>(k)] = m[static_cast<std::size_t>(k)].squaredNorm() - R * R;
+    }
+    const Imager& im = imagers[depth ? 0 : 1];
+    for (int u = r.u0; u <= r.u1; ++u) {
+      const Vec3 d = im.col_term[static_cast<std::size_t>(u)] + row;
+      const double a = d.squaredNorm();
+      const double behind = static_cast<double>(t_out[u]);
+      int hits = 0;
+      double t_sum = 0.0, t_near = kInf, shade_sum = 0.0;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(samples); ++k) {
+        const double bb = m[k].dot(d);
+        const double disc = bb * bb - a * k2[k];
+        if (disc < 0.0) continue;
+        const double t = (-bb - std::sqrt(disc)) / a;
+        if (t <= 0.0 || t >= behind) continue;
+        ++hits;
+        t_sum += t;
+        t_near = std::min(t_near, t);
+        shade_sum += static_cast<double>(lambert((m[k] + t * d) / R));
+      }
+      if (hits == 0 || (depth && 2 * hits < samples)) continue;
+      if (alpha_out != nullptr) {
+        alpha_out[u] = static_cast<float>(hits) / static_cast<float>(samples);
+        bg_mat_out[u] = mat_out[u];
+        bg_shade_out[u] = shade_out[u];
+        if (hits < samples) partial->push_back(u);
+      }
+      t_out[u] = static_cast<float>(depth ? t_sum / hits : t_near);
+      mat_out[u] = b.material;
+      id_out[u] = ball_id;
+      shade_out[u] = static_cast<float>(shade_sum / hits);
+    }
+  }
+
+  // One row of imager `which`. With alpha_out (colour), a moving ball's pixel records its
+  // coverage over the exposure and what it lets through in alpha_out, bg_mat_out, bg_shade_out.
+  // Those pixels are listed in `partial` (alpha_out is only meaningful there: a surface drawn
+  // over one later sets it back to 1).
+  void castRow(int which, int v, float* t_out, std::uint8_t* mat_out, std::uint16_t* id_out, float* shade_out,
+               float* alpha_out = nullptr, std::uint8_t* bg_mat_out = nullptr, float* bg_shade_out = nullptr,
+               std::vector<int>* partial = nullptr) const {
+    if (partial != nullptr) partial->clear();
     const Imager& im = imagers[which];
     const Vec3& o = im.o_W;
     const Vec3& row = im.row_term[static_cast<std::size_t>(v)];
@@ -374,6 +521,7 @@ struct D435Renderer::Impl {
         id_out[u] = t_row[u] < kInfF ? kGroundId : std::uint16_t{0};
         shade_out[u] = 1.0f;
       }
+
     }
     // Sunlit felt.
     if (!sun_centers.empty()) {
@@ -406,10 +554,19 @@ struct D435Renderer::Impl {
     // Balls, within their projected bounds only.
     const double R = ballRadius;
     std::uint16_t object_id = kObjectId;
+    const int samples = std::clamp(cfg.motion_samples, 1, kMaxSamples);
+    const double exposure = samples > 1 ? (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
+    const double tau_row =
+        which == 1 && im.K.height > 1 ? cfg.color_readout * (static_cast<double>(v) / (im.K.height - 1) - 0.5) : 0.0;
     for (const BallObj& b : balls) {
       const std::uint16_t ball_id = object_id++;
       const PixelRect& r = b.rect[which];
       if (v < r.v0 || v > r.v1) continue;
+      if (b.v_W.squaredNorm() > 0.0 && (exposure > 0.0 || tau_row != 0.0)) {
+        castMovingBall(b, ball_id, o, row, r, samples, exposure, tau_row, which == 0, t_out, mat_out, id_out, shade_out,
+                       alpha_out, bg_mat_out, bg_shade_out, partial);
+        continue;
+      }
       const Vec3 m = o - b.c_W;
       const double k = m.squaredNorm() - R * R;
       for (int u = r.u0; u <= r.u1; ++u) {
@@ -424,6 +581,7 @@ struct D435Renderer::Impl {
         mat_out[u] = b.material;
         id_out[u] = ball_id;
         shade_out[u] = lambert((m + t * d) / R);
+        if (alpha_out != nullptr) alpha_out[u] = 1.0f;
       }
     }
     // Arm boxes (slab method in the box's frame), within their projected bounds.
@@ -466,6 +624,7 @@ struct D435Renderer::Impl {
         mat_out[u] = kArm;
         id_out[u] = box_id;
         shade_out[u] = lambert(n_W);
+        if (alpha_out != nullptr) alpha_out[u] = 1.0f;
       }
     }
   }
@@ -502,16 +661,21 @@ struct D435Renderer::Impl {
 
     // Depth edges: the farther pixel of a neighbour pair that sees two different surfaces
     // whose true depths differ by more than edge_threshold, and edge_width - 1 more beyond
-    // it, may be invalid.
-    if (cfg.edge_width > 0 && cfg.edge_invalid_probability > 0.0) {
+    // it (and as many on the near side if edge_near_side), may be invalid or flying.
+    const double p_inv = cfg.edge_invalid_probability;
+    const double p_fly = cfg.edge_flying_probability;
+    if (cfg.edge_width > 0 && (p_inv > 0.0 || p_fly > 0.0)) {
       const float thr = static_cast<float>(cfg.edge_threshold);
       const int ew = cfg.edge_width;
+      const bool near_side = cfg.edge_near_side;
       constexpr std::uint8_t kEdge = 2;
       std::uint8_t* drop = depth_drop.data();
-      const float* t = depth_t.data();
+      float* t = depth_t.data();
       const std::uint16_t* id = depth_id.data();
       edge_pixels.clear();
-      const auto markFar = [&](int u, int v, int du, int dv) {
+      edge_other.clear();
+      // From (u, v) on, away from the edge along (du, dv); `other` is the depth across it.
+      const auto mark = [&](int u, int v, int du, int dv, float other) {
         for (int k = 0; k < ew; ++k) {
           const int uu = u + k * du;
           const int vv = v + k * dv;
@@ -520,6 +684,7 @@ struct D435Renderer::Impl {
           if (d & kEdge) continue;
           d = static_cast<std::uint8_t>(d | kEdge);
           edge_pixels.push_back(static_cast<std::size_t>(vv) * uW + static_cast<std::size_t>(uu));
+          edge_other.push_back(other);
         }
       };
       for (int v = 0; v < H; ++v) {
@@ -530,31 +695,48 @@ struct D435Renderer::Impl {
           if (u + 1 < W) {
             const float zr = t[i + 1];
             if (id[i + 1] != id[i] && std::isfinite(zr) && std::abs(zr - z) > thr) {
-              if (zr > z) markFar(u + 1, v, 1, 0);
-              else markFar(u, v, -1, 0);
+              if (zr > z) {
+                mark(u + 1, v, 1, 0, z);
+                if (near_side) mark(u, v, -1, 0, zr);
+              } else {
+                mark(u, v, -1, 0, zr);
+                if (near_side) mark(u + 1, v, 1, 0, z);
+              }
             }
           }
           if (v + 1 < H) {
             const float zd = t[i + uW];
             if (id[i + uW] != id[i] && std::isfinite(zd) && std::abs(zd - z) > thr) {
-              if (zd > z) markFar(u, v + 1, 0, 1);
-              else markFar(u, v, 0, -1);
+              if (zd > z) {
+                mark(u, v + 1, 0, 1, z);
+                if (near_side) mark(u, v, 0, -1, zd);
+              } else {
+                mark(u, v, 0, -1, zd);
+                if (near_side) mark(u, v + 1, 0, 1, z);
+              }
             }
           }
         }
       }
-      const double p = cfg.edge_invalid_probability;
-      for (const std::size_t i : edge_pixels) {
-        const bool invalid = (drop[i] & 1u) || rng.uniform() < p;
+      // One draw per band pixel (two if flying), none for those already occluded.
+      for (std::size_t k = 0; k < edge_pixels.size(); ++k) {
+        const std::size_t i = edge_pixels[k];
+        bool invalid = (drop[i] & 1u) != 0;
+        if (!invalid) {
+          const double x = rng.uniform();
+          invalid = x < p_inv;
+          if (!invalid && x < p_inv + p_fly) t[i] += static_cast<float>(rng.uniform(0.25, 0.75)) * (edge_other[k] - t[i]);
+        }
         drop[i] = invalid ? 1 : 0;
       }
     }
 
-    // Noise on z (Intel's RMS model), range limits, 1 mm quantisation. One draw per pixel,
-    // returned or not, so that what the scene shows never shifts the noise of other pixels.
+    // Noise (Intel's RMS model with the range-dependent subpixel, in disparity or in z),
+    // disparity steps, range limits, 1 mm quantisation. One draw per pixel, returned or
+    // not, so that what the scene shows never shifts the noise of other pixels.
     const std::size_t n = depth_t.size();
-    drawTable(depth_noise.data(), n, normal_table.data(), bits);
-    const float k = static_cast<float>(depth_k);
+    if (noise_tile.empty()) drawTable(depth_noise.data(), n, normal_table.data(), bits);
+    else tileNoise(bits);
     const float zmin = static_cast<float>(camera.min_range);
     const float zmax = static_cast<float>(camera.max_range);
     const float units = 1000.0f;  // depth units per metre (depth_scale 0.001)
@@ -564,16 +746,52 @@ struct D435Renderer::Impl {
     const std::uint8_t* __restrict mat = depth_mat.data();
     const std::uint8_t* __restrict drop = depth_drop.data();
     static_assert(kWall < kArm && kArm < kBall);  // returns depth: felt, walls, arm, balls
-    for (std::size_t i = 0; i < n; ++i) {
-      const float z = tz[i];
-      const float zn = z + k * z * z * e[i];
-      const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
-      const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
-      // Ternaries, not std::min, and no early exit: so that this loop vectorises.
-      const float q = zn * units + 0.5f;
-      const float q_max = q < 65535.0f ? q : 65535.0f;
-      const float q_valid = valid ? q_max : 0.0f;
-      dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+    const float knee = static_cast<float>(cfg.depth_subpixel_knee);
+    if (cfg.depth_noise_in_disparity) {
+      const float fb = static_cast<float>(fB);
+      const float s0 = static_cast<float>(cfg.depth_noise_scale * camera.subpixel);
+      const float s1 = static_cast<float>(cfg.depth_noise_scale * cfg.depth_subpixel_slope);
+      const bool quantise = cfg.disparity_step > 0.0;
+      const float step = static_cast<float>(cfg.disparity_step);
+      const float inv_step = quantise ? 1.0f / step : 0.0f;
+      const float qsel = quantise ? 1.0f : 0.0f;
+      constexpr float kFar = 1000.0f;  // metres: no hit (inf) computes as this, then is dropped
+      for (std::size_t i = 0; i < n; ++i) {
+        const float z = tz[i] < kFar ? tz[i] : kFar;
+        const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
+        const float beyond = zk > 0.0f ? zk : 0.0f;
+        const float dn = fb / z + (s0 + s1 * beyond) * e[i];
+        // Round to the nearest step by truncation (dn >= 0 where it matters; negative
+        // disparities truncate to 0 and are dropped).
+        const float q = static_cast<float>(static_cast<int>(dn * inv_step + 0.5f)) * step;
+        const float d = qsel * q + (1.0f - qsel) * dn;  // exact either way; a branch would not vectorise
+        // Unconditional division (a conditional one would not vectorise under trapping
+        // maths): a disparity that is not positive gives a depth far beyond max_range.
+        const float d_safe = d > 1e-6f ? d : 1e-6f;
+        const float zn = fb / d_safe;
+        const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
+        const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
+        const float qz = zn * units + 0.5f;
+        const float q_max = qz < 65535.0f ? qz : 65535.0f;
+        const float q_valid = valid ? q_max : 0.0f;
+        dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+      }
+    } else {
+      const float k = static_cast<float>(depth_k);
+      const float k1 = static_cast<float>(depth_k * cfg.depth_subpixel_slope / camera.subpixel);
+      for (std::size_t i = 0; i < n; ++i) {
+        const float z = tz[i];
+        const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
+        const float beyond = zk > 0.0f ? zk : 0.0f;
+        const float zn = z + (k + k1 * beyond) * z * z * e[i];
+        const int returns = (mat[i] == kFelt) | (mat[i] >= kWall);
+        const int valid = returns & (drop[i] == 0) & (zn >= zmin) & (zn <= zmax);
+        // Ternaries, not std::min, and no early exit: so that this loop vectorises.
+        const float q = zn * units + 0.5f;
+        const float q_max = q < 65535.0f ? q : 65535.0f;
+        const float q_valid = valid ? q_max : 0.0f;
+        dst[i] = static_cast<std::uint16_t>(static_cast<int>(q_valid));
+      }
     }
 
     // Random holes: geometric gaps between them, so that a 0.5 % rate costs ~1500 draws, not 300 000.
@@ -592,6 +810,31 @@ struct D435Renderer::Impl {
         if (i >= n) break;
       }
     }
+
+    // Clusters of holes: discs at geometric gaps, each of min + exponential(mean - min) pixels.
+    const double pc = cfg.hole_cluster_rate * 1e-6;
+    if (pc > 0.0) {
+      const double inv_log_q = 1.0 / std::log1p(-std::min(pc, 0.5));
+      const double extra = cfg.hole_cluster_mean_pixels - cfg.hole_cluster_min_pixels;
+      std::size_t i = 0;
+      while (true) {
+        const double gap = std::floor(std::log1p(-rng.uniform()) * inv_log_q);
+        if (gap >= static_cast<double>(n - i)) break;
+        i += static_cast<std::size_t>(gap);
+        const double area = cfg.hole_cluster_min_pixels - extra * std::log1p(-rng.uniform());
+        const double r = std::sqrt(area / 3.14159265358979323846);
+        const int rad = static_cast<int>(r);
+        const int cu = static_cast<int>(i % uW), cv = static_cast<int>(i / uW);
+        for (int dv = -rad; dv <= rad; ++dv)
+          for (int du = -rad; du <= rad; ++du) {
+            const int uu = cu + du, vv = cv + dv;
+            if (uu < 0 || uu >= W || vv < 0 || vv >= H || du * du + dv * dv > r * r) continue;
+            dst[static_cast<std::size_t>(vv) * uW + static_cast<std::size_t>(uu)] = 0;
+          }
+        ++i;
+        if (i >= n) break;
+      }
+    }
   }
 
   void renderColor(Rng& bits, ColorImage& out) {
@@ -601,13 +844,23 @@ struct D435Renderer::Impl {
     float* __restrict f = row_bgr.data();
     float* __restrict e = row_noise.data();
     for (int v = 0; v < H; ++v) {
-      castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data());
+      castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data(), row_alpha.data(), row_bg_mat.data(),
+              row_bg_shade.data(), &row_partial);
       for (int u = 0; u < W; ++u) {
         const auto& c = base_bgr[row_mat[static_cast<std::size_t>(u)]];
         const float s = row_shade[static_cast<std::size_t>(u)];
         f[3 * u] = c[0] * s;
         f[3 * u + 1] = c[1] * s;
         f[3 * u + 2] = c[2] * s;
+      }
+      // Where a moving ball covered a pixel for part of the exposure: its colour over what it passed.
+      for (const int u : row_partial) {
+        const std::size_t i = static_cast<std::size_t>(u);
+        const float a = row_alpha[i];
+        if (a >= 1.0f) continue;  // drawn over since
+        const auto& cb = base_bgr[row_bg_mat[i]];
+        const float sb = row_bg_shade[i];
+        for (std::size_t ch = 0; ch < 3; ++ch) f[3 * i + ch] = a * f[3 * i + ch] + (1.0f - a) * (cb[ch] * sb);
       }
       drawTable(e, n, color_noise_table.data(), bits);
       std::uint8_t* __restrict px = out.at(0, v);
