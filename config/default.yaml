@@ -318,24 +318,24 @@ sim:
     ambient: 0.45  # fraction of albedo on surfaces facing away from the light
     color_noise: 2.0  # DN, colour sensor noise sigma per channel
     depth_noise_scale: 1.0  # scale of the D435 depth noise model
-    depth_noise_in_disparity: true  # noise on the disparity (true) or on z (false)
-    depth_subpixel_slope: 0.049  # px of disparity RMS per m of range beyond depth_subpixel_knee, on top of camera.subpixel
+    depth_noise_in_disparity: false  # noise on the disparity (true) or on z (false)
+    depth_subpixel_slope: 0.0  # px of disparity RMS per m of range beyond depth_subpixel_knee, on top of camera.subpixel
     depth_subpixel_knee: 0.5  # m, range up to which the subpixel is camera.subpixel
-    depth_noise_correlation_px: 3.2  # px, Gaussian correlation of the depth noise; 0 = independent pixels
-    disparity_step: 0.03125  # px, disparity quantisation step; 0 = none
-    hole_probability: 0.0018  # probability of a lone random depth hole per pixel
-    hole_cluster_rate: 36.6  # clusters of depth holes per million pixels
+    depth_noise_correlation_px: 0.0  # px, Gaussian correlation of the depth noise; 0 = independent pixels
+    disparity_step: 0.0  # px, disparity quantisation step; 0 = none
+    hole_probability: 0.005  # probability of a lone random depth hole per pixel
+    hole_cluster_rate: 0.0  # clusters of depth holes per million pixels
     hole_cluster_min_pixels: 20.0  # px, smallest hole cluster
     hole_cluster_mean_pixels: 57.0  # px, mean hole cluster area
     edge_threshold: 0.05  # m, depth step that makes a depth edge
-    edge_width: 2  # pixels, band beside a depth edge that may be invalid or flying
-    edge_near_side: true  # the edge band is on the near side too (else the far side only)
-    edge_invalid_probability: 0.65  # probability an edge-band pixel is 0
-    edge_flying_probability: 0.35  # probability an edge-band pixel takes a depth between the two sides
+    edge_width: 1  # pixels, band beside a depth edge that may be invalid or flying
+    edge_near_side: false  # the edge band is on the near side too (else the far side only)
+    edge_invalid_probability: 0.5  # probability an edge-band pixel is 0
+    edge_flying_probability: 0.0  # probability an edge-band pixel takes a depth between the two sides
     depth_exposure: 0.00645  # s, depth global-shutter exposure (motion blur)
     color_exposure: 0.0166  # s, colour exposure per row (motion blur)
-    color_readout: 0.015  # s, colour rolling shutter, top row to bottom row; 0 = global
-    motion_samples: 8  # instants per exposure for moving balls; 1 = no blur
+    color_readout: 0.0  # s, colour rolling shutter, top row to bottom row; 0 = global
+    motion_samples: 1  # instants per exposure for moving balls; 1 = no blur
     stereo_occlusion: true  # depth 0 where the right imager cannot see (shadows, left band)
     sun_patches: 0  # sunlit felt patches (depth holes); 0 = off
     sun_radius: 0.25  # m, radius of a sunlit patch

@@ -41,7 +41,10 @@ for preset in "${presets[@]}"; do
   cmake --preset "$preset" -DGK_WERROR=ON >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
   echo "== $preset: test"
-  run_ctest --preset "$preset" -j "$jobs"
+  # Wall-clock tests (label realtime) run after the others, one at a time, so that no other
+  # test takes the CPU they assume.
+  run_ctest --preset "$preset" -j "$jobs" -LE realtime
+  run_ctest --preset "$preset" -L realtime
 done
 
 if [[ "${1:-}" != "--fast" ]]; then

@@ -54,7 +54,8 @@ std::string statsJson(const DepthStats& s) {
 } // namespace
 
 int runBenchCameraModel(const BenchCameraModelOptions& options) {
-  const std::optional<Config> loaded = loadCommandConfig(options.config);
+  // The realistic preset is the renderer fitted to the recording; --set sim.preset=ideal compares the ideal one.
+  const std::optional<Config> loaded = loadCommandConfig(options.config, {}, kSimCommandDefaults);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
   const std::uint64_t seed = static_cast<std::uint64_t>(options.seed >= 0 ? options.seed : config.sim.seed);

@@ -428,7 +428,14 @@ int runSimLcm(const SimOptions& options, const Config& c) {
   } else {
     spdlog::info("the arm answers; {} shots", options.shots);
     for (int i = 0; i < options.shots && !stopRequested(); ++i) {
-      const ShotResult r = server->runShot(i, options.lead, stopRequested());
+      ShotResult r;
+      try {
+        r = server->runShot(i, options.lead, stopRequested());
+      } catch (const std::exception& e) {  // e.g. a shot that cannot be laid out under this configuration
+        spdlog::error("shot {}: {}", i + 1, e.what());
+        rc = kExitFailure;
+        break;
+      }
       if (stopRequested()) break;  // a shot cut short is not scored
       board.add(r);
       if (!options.quiet) {

@@ -1,4 +1,6 @@
 // `goalkeeper planner`: the central planner as its own process over LCM (report Fig. 3).
+#include <chrono>
+
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
@@ -31,18 +33,20 @@ int runPlannerProcess(const ProcessOptions& o) {
   // A stop ends listening, not the frames already on their way: detections sent before it
   // (vision stopped first, or a recording played to its end) are still planned on, until
   // none has come for kDrainQuiet. Arm status keeps arriving meanwhile, so quiet is judged
-  // by detection frames alone; kDrainMax bounds it whatever comes.
-  constexpr double kDrainQuiet = 0.25; // seconds
-  constexpr double kDrainMax = 2.0;    // seconds
-  const double t_stop = epochSeconds();
-  double t_last_frame = t_stop;
+  // by detection frames alone; kDrainMax bounds it (a live camera never goes quiet), on the
+  // steady clock, which a wall-clock step cannot stretch.
+  using Steady = std::chrono::steady_clock;
+  constexpr std::chrono::milliseconds kDrainQuiet{250};
+  constexpr std::chrono::milliseconds kDrainMax{500};
+  const Steady::time_point t_stop = Steady::now();
+  Steady::time_point t_last_frame = t_stop;
   const long frames_before_drain = node->stats().frames;
   long frames_seen = frames_before_drain;
-  while (epochSeconds() - t_last_frame < kDrainQuiet && epochSeconds() - t_stop < kDrainMax) {
-    if (!node->spinOnce(0.05)) break;
+  while (Steady::now() - t_last_frame < kDrainQuiet && Steady::now() - t_stop < kDrainMax) {
+    if (!node->spinOnce(0.02)) break;
     if (node->stats().frames != frames_seen) {
       frames_seen = node->stats().frames;
-      t_last_frame = epochSeconds();
+      t_last_frame = Steady::now();
     }
   }
   if (frames_seen != frames_before_drain)

@@ -134,10 +134,11 @@ int runSim(const SimOptions& options) {
                stdout);
   }
   double played = 0.0;  // seconds of play, the keeper's runs (each shot also runs once without it)
-  for (const auto& r : results) played += r->stats.duration;
+  // Shot 1 ran before the clock started (see above): it is not counted in the speed.
+  for (std::size_t i = 1; i < results.size(); ++i) played += results[i]->stats.duration;
   // Play over the CPU time it took (wall time x threads): how much faster than real time
   // one core runs this sensor and preset.
-  std::fputs(fmt::format("simulated {:.1f} s of play in {:.1f} s on {} thread(s): {:.1f}x real time per thread\n",
+  std::fputs(fmt::format("simulated {:.1f} s of play (shots 2 on) in {:.1f} s on {} thread(s): {:.1f}x real time per thread\n",
                          played, seconds, jobs, seconds > 0.0 ? played / (seconds * jobs) : 0.0)
                  .c_str(),
              stdout);

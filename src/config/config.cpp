@@ -720,8 +720,9 @@ YAML::Node nested(const std::vector<std::string>& parts, std::size_t i, const YA
 
 /// Applies "a.b.c=value" by loading the YAML tree {a: {b: {c: value}}}. A list in
 /// the path takes the next component as an element index ("extra_cameras.0.name").
-void applyOverride(const std::string& assignment, Config& config, Locations& locations) {
-  const Source source{"--set " + assignment, false};
+/// `origin`: what the assignment is, for messages ("--set k=v" when empty).
+void applyOverride(const std::string& assignment, Config& config, Locations& locations, const std::string& origin = "") {
+  const Source source{origin.empty() ? "--set " + assignment : origin, false};
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) {
     fail(source.name, "", "expected key.path=value, e.g. planner.outer_radius=0.2");
@@ -956,15 +957,15 @@ Config loadLayers(const std::optional<std::string>& yaml, const std::string& sou
                   SimPreset preset, bool relations) {
   Config config;
   Locations locations;
+  // Where these layers set a key is recorded too, so that a relation they break names
+  // them ("sim.preset=realistic (sim.shots.lying_balls_max=1)"), not "built-in defaults".
   for (const std::string_view setting : presetSettings(preset)) {
-    // The preset's own settings are in range by construction (a test loads each preset).
-    Locations ignored;
-    applyOverride(std::string(setting), config, ignored);
+    applyOverride(std::string(setting), config, locations,
+                  "sim.preset=" + std::string(choiceName(kSimPresetChoices, preset)) + " (" + std::string(setting) + ")");
   }
   config.sim.preset = preset;
   for (const auto& assignment : beneath) {
-    Locations ignored;
-    applyOverride(assignment, config, ignored);
+    applyOverride(assignment, config, locations, "the command's default " + assignment);
   }
   if (yaml) {
     const Source source{source_name, true};

@@ -161,7 +161,10 @@ Plan OraclePlanner::current() const {
 }
 
 Plan OraclePlanner::onTruth(const BallTruth& ball, double now) {
-  balls_.push_back(ball);
+  // A ball it already knows has a new true path (it slid, the felt curved it, it was hit).
+  const auto known = std::find_if(balls_.begin(), balls_.end(), [&](const BallTruth& b) { return b.id == ball.id; });
+  if (known != balls_.end()) *known = ball;
+  else balls_.push_back(ball);
   replan(now);
   return current();
 }

@@ -189,6 +189,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
       for (CaptureWorker<RgbdFrame>::Done& d : cameras[k].worker->collect()) {
         const std::int64_t n = d.frame.frame_number;
         const auto it = cameras[k].pending.find(n);
+        if (it == cameras[k].pending.end()) continue;  // never submitted: cannot happen, and must not crash
         const FrameDelivery delivery = it->second;
         cameras[k].pending.erase(it);
         d.frame.t_exposure += delivery.timestamp_error;

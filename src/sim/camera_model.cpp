@@ -105,6 +105,7 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
   frame.t_exposure = t_exposure;
   const std::vector<BallState>& balls = *scene.balls;
   const double R = scene.ball_radius;
+  std::map<int, bool> in_view;  // by ball id: whether this frame missed it
   for (std::size_t i = 0; i < balls.size(); ++i) {
     if (!onFelt(balls[i].fate)) continue;
     const Vec3 c_W(balls[i].p.x(), balls[i].p.y(), R);
@@ -120,12 +121,15 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     // Misses as a two-state Markov chain whose long-run rate is miss_probability and whose
     // lag-1 correlation is miss_correlation: after a miss, the next frame misses with
     // m + rho (1 - m), after a detection with m (1 - rho). rho = 0: independent misses.
+    // A ball's first frame in view (or its first after a gap) misses with m: the chain
+    // starts in its stationary state, not in "detected".
     const double m = model_.miss_probability;
     const double rho = model_.miss_correlation;
-    bool& missed_last = missed_[balls[i].id];
-    const double p_miss = missed_last ? m + rho * (1.0 - m) : m * (1.0 - rho);
-    missed_last = rng_.bernoulli(p_miss);
-    if (missed_last) continue;
+    const auto last = missed_.find(balls[i].id);
+    const double p_miss = last == missed_.end() ? m : last->second ? m + rho * (1.0 - m) : m * (1.0 - rho);
+    const bool missed = rng_.bernoulli(p_miss);
+    in_view.emplace(balls[i].id, missed);
+    if (missed) continue;
     const Vec3 ray = c_C.normalized();
     const Vec3 across1 = ray.cross(Vec3::UnitY()).normalized();
     const Vec3 across2 = ray.cross(across1);
@@ -144,6 +148,7 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
               R_WC.transpose();
     frame.balls.push_back(d);
   }
+  missed_ = std::move(in_view);  // a ball out of view forgets its last frame
   return frame;
 }
 

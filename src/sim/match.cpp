@@ -1,6 +1,7 @@
 #include "gk/sim/match.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -248,6 +249,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
           result.stats.max_processing = std::max(result.stats.max_processing, d.processing);
           const std::int64_t n = d.frame.frame_number;
           const auto it = pending.find({k, n});
+          if (it == pending.end()) continue;  // never submitted: cannot happen, and must not crash
           const FrameDelivery delivery = it->second;
           pending.erase(it);
           d.frame.t_exposure += delivery.timestamp_error;
@@ -260,6 +262,12 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
       const DetectionFrame& frame = in_flight.begin()->second;
       ++result.stats.frames;
       result.stats.detections += static_cast<int>(frame.balls.size());
+      // The oracle is the limit: it is told every ball's true state now, not only at its
+      // release, so that a slide, a sloping felt, a seam or a collision does not fool it.
+      if (c.planner.kind == PlannerKind::Oracle)
+        for (const BallState& b : world.balls())
+          if (b.fate == BallFate::Rolling && b.v.norm() > 1e-6)
+            (void)planner->onTruth(BallTruth{b.id, b.color, RollingBall{t, b.p, b.v, b.rolling_decel}}, t);
       const Plan plan = planner->update(frame, t);
       if (plan.target) {
         ++result.stats.plans;
@@ -343,19 +351,25 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       kalman.update(frame, t);
       PredictionTrace::Sample sample;
       sample.t = t;
-      // The confirmed track of the ball's colour seen most often.
-      int best_hits = 0;
+      // The confirmed track of the ball's colour nearest where the thrown ball truly is now
+      // (not the one seen most often: a lying ball of its colour is seen from the first
+      // frame, while the thrown one is still under the hand).
+      const Vec2 p_true = world.balls().size() > first ? world.balls()[first].p : shot.balls.front().p0;
+      double best = std::numeric_limits<double>::infinity();
       for (const TrackSummary& s : seedTracks(seed)) {
-        const auto it = std::find_if(seed.balls().begin(), seed.balls().end(), [&](const TrackedBall& b) { return b.id == s.id; });
-        if (s.color == color && s.confirmed && it->hits > best_hits) {
-          best_hits = it->hits;
+        if (s.color != color || !s.confirmed) continue;
+        const double d = (s.p + s.v * (t - s.t) - p_true).norm();
+        if (d < best) {
+          best = d;
           sample.y_seed = s.goal_line_y;
         }
       }
-      best_hits = 0;
+      best = std::numeric_limits<double>::infinity();
       for (const FilteredBall& b : kalman.balls()) {
-        if (b.color == color && kalman.confirmed(b) && b.hits > best_hits) {
-          best_hits = b.hits;
+        if (b.color != color || !kalman.confirmed(b)) continue;
+        const double d = (b.filter->ball().position(t) - p_true).norm();
+        if (d < best) {
+          best = d;
           sample.y_kalman = b.filter->ball().goalLineY();
         }
       }

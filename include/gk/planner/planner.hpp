@@ -55,6 +55,8 @@ public:
   /// cycle: intercept planning times the arm's motion from them.
   virtual void armState(const JointAngles& /*q_present*/, double /*t*/) {}
   /// A ball released at `now`, known exactly (simulation only). Only the oracle uses it.
+  /// Called at a ball's release and, in a match, again with its true state at every frame
+  /// (the same id: a new path replaces the old one).
   virtual Plan onTruth(const BallTruth& /*ball*/, double /*now*/) { return {}; }
   /// Forgets every ball (between independent shots).
   virtual void reset() = 0;

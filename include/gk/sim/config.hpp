@@ -186,28 +186,34 @@ struct RenderConfig {
   /// Multiplies the per-pixel depth noise model below (Intel's Z^2 * subpixel / (f * B),
   /// reference.md, with the range-dependent subpixel).
   double depth_noise_scale = 1.0;
+  /// The keys from here to motion_samples default to the ideal renderer (independent
+  /// per-pixel noise, instantaneous exposure); the realistic and hard presets set the values
+  /// fitted to Intel's recording, given in brackets [realistic: ...] (gk/sim/presets.hpp).
   /// Add the noise to the disparity fB/z (what a stereo matcher errs in) rather than to z.
-  /// false: z + Intel's RMS * normal, the renderer before issue 15.
-  bool depth_noise_in_disparity = true;
+  /// false: z + Intel's RMS * normal [realistic: true].
+  bool depth_noise_in_disparity = false;
   /// Pixels of disparity RMS gained per metre of range beyond depth_subpixel_knee, on top
   /// of camera.subpixel (0.08): fitted to the real D435 recording's temporal σ at 0.5-2.4 m
-  /// (`goalkeeper bench camera-model`, docs/physics.md) [D]. 0 = Intel's constant subpixel.
-  double depth_subpixel_slope = 0.049;
+  /// (`goalkeeper bench camera-model`, docs/physics.md) [D]. 0 = Intel's constant subpixel
+  /// [realistic: 0.049].
+  double depth_subpixel_slope = 0.0;
   double depth_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here [D].
   /// Pixels: the depth noise is white noise blurred by a Gaussian of this σ (spatially
   /// correlated, as the real D435's: lag-1 autocorrelation 0.98 of two frames' difference at
-  /// 1-2.4 m gives 3.2 px) [D]. 0 = independent per-pixel noise (before issue 15).
-  double depth_noise_correlation_px = 3.2;
-  /// Pixels: disparity is reported in steps of this (the D4's 1/32 px subpixel) [D]; 0 = off.
-  double disparity_step = 0.03125;
-  /// Probability that a depth pixel is a lone random hole (0): the real recording's smooth
-  /// surfaces have 0.33 % holes, 53 % of them outside clusters of >= 20 px [D].
-  double hole_probability = 0.0018;
+  /// 1-2.4 m gives 3.2 px) [D]. 0 = independent per-pixel noise [realistic: 3.2].
+  double depth_noise_correlation_px = 0.0;
+  /// Pixels: disparity is reported in steps of this (the D4's 1/32 px subpixel) [D]; 0 = off
+  /// [realistic: 1/32].
+  double disparity_step = 0.0;
+  /// Probability that a depth pixel is a lone random hole (0) [E, 0.5 %; realistic: 0.18 %,
+  /// the real recording's smooth surfaces have 0.33 % holes, 53 % of them outside clusters
+  /// of >= 20 px, D].
+  double hole_probability = 0.005;
   /// Clusters of holes per million depth pixels [D]: the recording's 0.157 % of smooth pixels
   /// in clusters of >= 20 px over their mean size of 57 px is 27.5; 36.6 is what gives those
   /// figures through the same estimator (it misses clusters on the blocks it rejects, in the
-  /// recording as in the renderer). 0 = none (before issue 15).
-  double hole_cluster_rate = 36.6;
+  /// recording as in the renderer). 0 = none [realistic: 36.6].
+  double hole_cluster_rate = 0.0;
   /// Pixels: a cluster is a disc of hole_cluster_min_pixels plus an exponential with mean
   /// (hole_cluster_mean_pixels - min) [D: mean 57 px in the recording; min the cluster threshold].
   double hole_cluster_min_pixels = 20.0;
@@ -216,15 +222,17 @@ struct RenderConfig {
   double edge_threshold = 0.05;
   /// Pixels on each side of a depth edge (the far side only unless edge_near_side) that may
   /// be invalid or flying (stereo matching fails where its window straddles the edge).
-  int edge_width = 2;
-  bool edge_near_side = true;  ///< The band is on the near side too [D]; false: far side only (before issue 15).
-  /// Probability that each of those pixels is 0 [D: fitted to the recording's step pixels,
-  /// 62 % invalid; before issue 15 0.5 [E]].
-  double edge_invalid_probability = 0.65;
+  int edge_width = 1;
+  /// [realistic: 2]
+  bool edge_near_side = false;  ///< The band is on the near side too [D; realistic: true]; false: far side only.
+  /// Probability that each of those pixels is 0 [E, 0.5; realistic: 0.65, fitted to the
+  /// recording's step pixels, 62 % invalid, D].
+  double edge_invalid_probability = 0.5;
   /// Probability that each of those pixels is flying: its depth moved towards the other
   /// side's by a uniform 25-75 % of the step (the recording's crossing pixels with depth are
-  /// mostly in the step's middle half) [D: fitted to its 24 % intermediate]. 0 = none.
-  double edge_flying_probability = 0.35;
+  /// mostly in the step's middle half) [D: fitted to its 24 % intermediate]. 0 = none
+  /// [realistic: 0.35].
+  double edge_flying_probability = 0.0;
   /// Seconds: the depth imagers' global-shutter exposure, centred on the frame's t_exposure;
   /// a moving ball is rendered at motion_samples instants across it [D: 6.45 ms in the real
   /// recording's metadata]. A depth pixel shows the ball if the ball covers it for at least
@@ -234,11 +242,12 @@ struct RenderConfig {
   /// recording's metadata]; a pixel's colour is the average over the instants.
   double color_exposure = 0.0166;
   /// Seconds from the top row's exposure to the bottom row's (the OV2740's rolling shutter),
-  /// centred on t_exposure [E: at 60 fps the read-out spans most of the 16.7 ms frame]. 0 = global.
-  double color_readout = 0.015;
+  /// centred on t_exposure [E: at 60 fps the read-out spans most of the 16.7 ms frame]. 0 = global
+  /// [realistic: 0.015].
+  double color_readout = 0.0;
   /// Instants per exposure at which moving balls are rendered [E: 8 keeps a 4 m/s ball's
-  /// 66 mm colour smear in steps of 8 mm]. 1 = no motion blur (before issue 15).
-  int motion_samples = 8;
+  /// 66 mm colour smear in steps of 8 mm]. 1 = no motion blur [realistic: 8].
+  int motion_samples = 1;
   /// Depth is 0 where the right imager (one baseline to the right) cannot see what the left
   /// one does: the shadow left of near objects and the band at the image's left edge, as
   /// a D400's depth, referenced to its left imager, shows.

@@ -15,6 +15,7 @@ namespace preset_detail {
 // not flat, a ball left lying).
 inline constexpr std::string_view kRealistic[] = {
     "camera.latency=0.085",
+    "planner.filter.camera_latency=0.085",  // the same delay, for timestamps: arrival
     "sim.timing.latency_jitter=0.008",
     "sim.timing.stall_probability=0.001",
     "sim.timing.stall_duration=0.1",
@@ -34,6 +35,19 @@ inline constexpr std::string_view kRealistic[] = {
     "sim.ball.felt_tilt_max_deg=0.25",
     "sim.ball.seam_kick_max=0.02",
     "sim.shots.lying_balls_max=1",
+    // The rendered D435 fitted to Intel's recording (docs/physics.md, bench camera-model).
+    "sim.render.depth_noise_in_disparity=true",
+    "sim.render.depth_subpixel_slope=0.049",
+    "sim.render.depth_noise_correlation_px=3.2",
+    "sim.render.disparity_step=0.03125",
+    "sim.render.hole_probability=0.0018",
+    "sim.render.hole_cluster_rate=36.6",
+    "sim.render.edge_width=2",
+    "sim.render.edge_near_side=true",
+    "sim.render.edge_invalid_probability=0.65",
+    "sim.render.edge_flying_probability=0.35",
+    "sim.render.color_readout=0.015",
+    "sim.render.motion_samples=8",
 };
 
 // The test a demanding user would set: 1-6 m/s from 0.8-2.5 m, 100 ms with jitter and
@@ -45,6 +59,7 @@ inline constexpr std::string_view kHard[] = {
     "sim.shots.release_distance_min=0.8",
     "sim.shots.release_distance_max=2.5",
     "camera.latency=0.1",
+    "planner.filter.camera_latency=0.1",
     "sim.timing.latency_jitter=0.02",
     "sim.timing.stall_probability=0.005",
     "sim.timing.stall_duration=0.15",
@@ -69,6 +84,18 @@ inline constexpr std::string_view kHard[] = {
     "sim.shots.balls_per_shot_weights=[2, 1, 1]",
     "sim.shots.release_spread=1.0",
     "sim.shots.lying_balls_max=2",
+    "sim.render.depth_noise_in_disparity=true",
+    "sim.render.depth_subpixel_slope=0.049",
+    "sim.render.depth_noise_correlation_px=3.2",
+    "sim.render.disparity_step=0.03125",
+    "sim.render.hole_probability=0.0018",
+    "sim.render.hole_cluster_rate=36.6",
+    "sim.render.edge_width=2",
+    "sim.render.edge_near_side=true",
+    "sim.render.edge_invalid_probability=0.65",
+    "sim.render.edge_flying_probability=0.35",
+    "sim.render.color_readout=0.015",
+    "sim.render.motion_samples=8",
 };
 
 } // namespace preset_detail

@@ -22,13 +22,16 @@ check() {  # check NAME CONDITION-COMMAND...
 # headroom left, and sets rt_busy when the machine could not give the test its CPU.
 rt_others_allowed=${GK_RT_OTHERS_ALLOWED:-0.35}  # cores
 rt_busy=
-_children_cpu() {  # _children_cpu VAR: seconds of CPU this shell's waited-for children used (user + system)
-  # Not in $(...): a subshell starts with no children's times of its own.
+_children_cpu() {  # _children_cpu VAR: seconds of CPU this shell and its waited-for children used
+  # Not in $(...): a subshell starts with no children's times of its own. C locale: a
+  # decimal comma would read as 0.
+  local LC_ALL=C
   times >"$tmp/.times"
-  printf -v "$1" '%s' "$(awk 'NR == 2 { s = 0; for (i = 1; i <= 2; ++i) { split($i, a, /[ms]/); s += a[1] * 60 + a[2] } printf "%.3f", s }' "$tmp/.times")"
+  printf -v "$1" '%s' "$(awk '{ for (i = 1; i <= 2; ++i) { split($i, a, /[ms]/); s += a[1] * 60 + a[2] } } END { printf "%.3f", s }' "$tmp/.times")"
 }
 _machine_cpu() {  # "busy_jiffies interrupt_jiffies" of all cores (busy: user, nice, system, irq, softirq, steal)
-  awk '/^cpu / { print $2 + $3 + $4 + $7 + $8 + $9, $7 + $8 }' /proc/stat
+  # %.0f: mawk prints integers past 2^31 as %.6g, which would quantise the differences.
+  awk '/^cpu / { printf "%.0f %.0f\n", $2 + $3 + $4 + $7 + $8 + $9, $7 + $8 }' /proc/stat
 }
 cpu_begin() {
   _rt_t0=$(date +%s.%N)
@@ -48,12 +51,12 @@ cpu_end() {  # cpu_end PHASE-NAME
       split(m0, a, " "); split(m1, b, " ")
       wall = t1 - t0; if (wall <= 0) wall = 1e-3
       busy = (b[1] - a[1]) / hz / wall; irq = (b[2] - a[2]) / hz / wall; ours = (o1 - o0) / wall
-      # Interrupt time is the kernel carrying packets (the test'"'"'s own loopback traffic, above
-      # all), charged to no process: it is neither the test'"'"'s processes nor other work.
-      others = busy - ours - irq
+      # Without IRQ time accounting a softirq tick is charged to the interrupted task too,
+      # so the test'"'"'s own loopback traffic is in ours already: irq is shown, not subtracted.
+      others = busy - ours
       if (others < 0) others = 0
-      printf "CPU (%s, %.1f s): this machine has %d cores; the test'"'"'s processes used %.2f, the kernel'"'"'s interrupts %.2f, other work %.2f, headroom %.2f cores ", \
-        phase, wall, n, ours, irq, others, n - busy
+      printf "CPU (%s, %.1f s): this machine has %d cores; the test'"'"'s processes used %.2f, other work %.2f (interrupts %.2f of all), headroom %.2f cores ", \
+        phase, wall, n, ours, others, irq, n - busy
       if (others > allowed) printf "BUSY (the test assumes the rest of the machine takes at most %.2f cores)\n", allowed
       else printf "(the test assumes at most %.2f for the rest: met)\n", allowed
     }')
@@ -70,9 +73,15 @@ check_rt() {
   if "$@"; then passed=$((passed + 1)); else unjudged=$((unjudged + 1)); echo "NOT JUDGED (busy machine): $name"; fi
 }
 
-# The closing line and exit status.
+# The closing line and exit status: 0 when every check passed; 77 (CTest: skipped, with
+# SKIP_RETURN_CODE 77) when only timing checks failed, on a machine that could not give the
+# test its CPU, so that it says "not judged" rather than "passed"; 1 on any failure.
 finish() {
-  [ "$unjudged" -gt 0 ] && echo "NOTE: $unjudged real-time checks failed on a busy machine and were not judged (see the CPU lines)"
   echo "$passed passed, $failed failed"
-  test "$failed" -eq 0
+  if [ "$failed" -gt 0 ]; then return 1; fi
+  if [ "$unjudged" -gt 0 ]; then
+    echo "SKIP: $unjudged timing checks failed on a machine busier than the test assumes (see the CPU lines): not judged"
+    return 77
+  fi
+  return 0
 }

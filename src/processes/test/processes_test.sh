@@ -18,7 +18,9 @@ cleanup_extra() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>
 
 # A port of its own so that no other run on this machine hears us.
 port=$((20000 + $$ % 20000))
-url="udpm://239.255.76.67:$port?ttl=0"
+# The receive buffer holds seconds of the small messages (detections, status, plans), so that
+# none is lost while a process waits for a CPU: "a plan for every frame" is then deterministic.
+url="udpm://239.255.76.67:$port?ttl=0&recv_buf_size=4194304"
 frames_url="udpm://239.255.76.68:$((port + 2))?ttl=0&recv_buf_size=4194304"
 if ! "$gk" planner --lcm-url "$url" --seconds 0.1 2>"$tmp/probe.err"; then
   if grep -q "cannot open the LCM provider" "$tmp/probe.err"; then
@@ -39,7 +41,7 @@ wait_for_line() { for _ in $(seq $(( $3 * 10 ))); do grep -q "$2" "$1" 2>/dev/nu
 json_int() { sed -n "s/^  \"$2\": \([0-9]*\),*$/\1/p" "$1" | head -1; }
 
 # --- 1. Single process, the reference.
-"$gk" sim --shots "$shots" --sensor "$sensor" --quiet --json "$tmp/single.json" >"$tmp/single.out" 2>&1
+"$gk" sim --shots "$shots" --sensor "$sensor" --set sim.preset=realistic --quiet --json "$tmp/single.json" >"$tmp/single.out" 2>&1
 check "single-process sim runs" test -s "$tmp/single.json"
 
 echo "This test assumes the rest of the machine takes at most $rt_others_allowed cores while it runs;"
@@ -53,10 +55,13 @@ if [ -n "$have_lcm_tools" ]; then
   lcm-logger -q --lcm-url="$url" -c 'GK_(DETECTIONS|ARM_STATUS|PLAN|WORLD)' -f "$tmp/session.log" &
   logger=$!
   pids+=("$logger")
+  # Its file exists once it runs; a second more for its subscription (as in 2b below).
+  wait_for "$tmp/session.log" 30
+  sleep 1
 else
   echo "NOTE: lcm-logger / lcm-logplayer not installed (Debian liblcm-bin): the recording checks are skipped"
 fi
-"$gk" sim --lcm --lcm-url "$url" --set "lcm.frames_url=$frames_url" --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
+"$gk" sim --lcm --lcm-url "$url" --set "lcm.frames_url=$frames_url" --set sim.preset=realistic --shots "$shots" --sensor "$sensor" --servo-link "$tmp/servos" --wait-arm 60 \
   --json "$tmp/multi.json" >"$tmp/sim.out" 2>"$tmp/sim.err" &
 sim=$!
 pids+=("$sim")
@@ -81,9 +86,10 @@ wait "$sim"
 check "sim --lcm exits 0 after $shots shots" test $? -eq 0
 # Upstream first: vision's last detections are on their way to the planner when it stops,
 # and the planner, stopped next, plans on what was sent before its stop (planner_command.cpp).
-if [ -n "${vision:-}" ]; then kill -INT "$vision" 2>/dev/null; wait "$vision"; fi
+if [ -n "${vision:-}" ]; then kill -INT "$vision" 2>/dev/null; wait "$vision"; check "vision exits 0" test $? -eq 0; fi
 kill -INT "$planner" 2>/dev/null
 wait "$planner"
+check "the planner exits 0" test $? -eq 0
 kill "$arm" 2>/dev/null
 wait "$arm"
 [ -n "$have_lcm_tools" ] && { sleep 0.3; kill -INT "$logger"; wait "$logger"; }
@@ -105,7 +111,7 @@ planned=$(sed -n 's/.*planner: \([0-9]*\) frames.*/\1/p' "$tmp/planner.err")
 if [ -n "${vision:-}" ]; then sent=$(sed -n 's/.*vision: \([0-9]*\) frames.*/\1/p' "$tmp/vision.err")
 else sent=$(sed -n 's/^over LCM: \([0-9]*\) detection messages published.*/\1/p' "$tmp/sim.out"); fi
 echo "detection frames: $sent sent, $planned planned on"
-check_rt "the planner planned on every detection frame" test "${planned:-0}" -gt 0 -a "${planned:-0}" = "${sent:-x}"
+check "the planner planned on every detection frame" test "${planned:-0}" -gt 0 -a "${planned:-0}" = "${sent:-x}"
 lag=$(sed -n 's/^real time: the world was at most \([0-9.]*\) ms behind.*/\1/p' "$tmp/sim.out")
 echo "worst lag of the world behind the wall clock: $lag ms"
 check "the sim reports how far it fell behind real time" test -n "$lag"
@@ -130,9 +136,9 @@ if [ -n "$have_lcm_tools" ]; then
   "$gk" replay "$tmp/session.log" --json "$tmp/replay1.json" >"$tmp/replay1.out" 2>&1
   check "replay reads the session" test $? -eq 0
   tail -3 "$tmp/replay1.out"
-  # The logger hears on the same lossy multicast as the planner: a message it missed under
-  # load would make the replayed planner differ from the live one.
-  check_rt "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
+  # The logger hears on the same multicast as the planner, with the same large receive
+  # buffer: it misses nothing the planner heard.
+  check "replay: every decision as the live planner's" grep -qE "decisions against the logged plans: ([0-9]+) of \1 the same" "$tmp/replay1.out"
   "$gk" replay "$tmp/session.log" --quiet --json "$tmp/replay2.json" >/dev/null 2>&1
   check "replay is deterministic (same bytes twice)" cmp -s "$tmp/replay1.json" "$tmp/replay2.json"
   cpu_begin
@@ -149,8 +155,10 @@ if [ -n "$have_lcm_tools" ]; then
   wait_for "$tmp/played.log" 30
   sleep 1
   lcm-logplayer --lcm-url="$url2" -e '^GK_(DETECTIONS|ARM_STATUS)$' -s 2 "$tmp/session.log" >/dev/null
+  sleep 0.5  # the last messages played are still on their way; the planner's drain is the second guard
   kill -INT "$planner"
   wait "$planner"
+  check "the played-back planner exits 0" test $? -eq 0
   sleep 0.3
   kill -INT "$logger"
   wait "$logger"

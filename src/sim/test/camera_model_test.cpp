@@ -159,3 +159,40 @@ TEST(DetectionCamera, HiddenByHandUntilItLetsGo) {
 }
 
 } // namespace gk
+
+namespace gk {
+
+// Bursty misses keep the long-run miss rate and have the configured lag-1 correlation; a ball's first frame misses at the long-run rate.
+TEST(DetectionCamera, MissesInBursts) {
+  CameraModelConfig m;
+  m.miss_probability = 0.2;
+  m.miss_correlation = 0.6;
+  // Built in place: copying a BallState with unset optionals trips GCC 12's -Wmaybe-uninitialized at -O1.
+  std::vector<BallState> balls(1);
+  balls[0].id = 1;
+  balls[0].p = {1.0, 0.0};
+  const Scene scene{&balls, {}, 0.02135};
+  DetectionCamera cam(CameraConfig{}, VisionConfig{}, m, Rng(3));
+  std::vector<double> miss;
+  for (int k = 0; k < 40000; ++k) miss.push_back(cam.capture(scene, k / 60.0, k).balls.empty() ? 1.0 : 0.0);
+  double mean = 0.0;
+  for (const double x : miss) mean += x;
+  mean /= static_cast<double>(miss.size());
+  double c0 = 0.0;
+  double c1 = 0.0;
+  for (std::size_t k = 0; k + 1 < miss.size(); ++k) {
+    c0 += (miss[k] - mean) * (miss[k] - mean);
+    c1 += (miss[k] - mean) * (miss[k + 1] - mean);
+  }
+  EXPECT_NEAR(mean, 0.2, 0.01);
+  EXPECT_NEAR(c1 / c0, 0.6, 0.03);
+  // First sightings: fresh cameras, one frame each.
+  int first_missed = 0;
+  for (std::uint64_t s = 0; s < 4000; ++s) {
+    DetectionCamera fresh(CameraConfig{}, VisionConfig{}, m, Rng(100 + s));
+    first_missed += fresh.capture(scene, 0.0, 0).balls.empty() ? 1 : 0;
+  }
+  EXPECT_NEAR(first_missed / 4000.0, 0.2, 0.02);
+}
+
+} // namespace gk

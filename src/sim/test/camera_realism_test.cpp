@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gk/config/config.hpp"
 #include "gk/sim/depth_stats.hpp"
 #include "gk/vision/rosbag_source.hpp"
 
@@ -66,7 +67,9 @@ TEST(CameraRealism, RenderedDepthMatchesRecording) {
   o.fx = f0.depth_intrinsics.fx;
   if (bag.info().baseline > 0.0) o.baseline = bag.info().baseline;
   const DepthStats real = computeDepthStats({&f0.depth, &f1.depth}, f0.depth_intrinsics, f0.depth_scale, o);
-  const DepthStats rendered = renderedDepthStats(real, camera, SimConfig{}, 1, o);
+  // The realistic preset's renderer: the one fitted to this recording (gk/sim/presets.hpp).
+  const SimConfig sim = loadConfigFromString("", "test", {"sim.preset=realistic"}).sim;
+  const DepthStats rendered = renderedDepthStats(real, camera, sim, 1, o);
   const std::vector<DepthStatCheck> checks = compareDepthStats(real, rendered);
   ASSERT_GE(checks.size(), 30u);  // six ranges of five statistics, holes and edges
   int gaps = 0;

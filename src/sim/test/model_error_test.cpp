@@ -63,10 +63,10 @@ TEST(ModelError, CameraPoseErrorDisplacesDetections) {
   CameraConfig truth = configured;
   truth.position[1] += 0.03;  // truly 3 cm to the left
   DetectionCamera cam(configured, VisionConfig{}, m, Rng(1), &truth);
-  BallState ball;
-  ball.id = 1;
-  ball.p = {1.0, 0.0};
-  std::vector<BallState> balls{ball};
+  // Built in place: copying a BallState with unset optionals trips GCC 12's -Wmaybe-uninitialized at -O1.
+  std::vector<BallState> balls(1);
+  balls[0].id = 1;
+  balls[0].p = {1.0, 0.0};
   const Scene scene{&balls, {}, 0.02135};
   const DetectionFrame f = cam.capture(scene, 0.0, 0);
   ASSERT_EQ(f.balls.size(), 1u);

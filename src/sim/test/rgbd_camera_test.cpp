@@ -192,10 +192,10 @@ void expectNoise(const SimConfig& base, double distance, double expected_mm, dou
   EXPECT_NEAR(sum_mean / frames, mean_mm, 0.5);
 }
 
-// The default model: disparity noise of camera.subpixel + slope * (z - knee) pixels, disparity
+// The realistic preset's model: disparity noise of camera.subpixel + slope * (z - knee) pixels, disparity
 // steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2); fB / (d + e) is biased by z σ_d^2 / d^2.
 void expectNoiseMatchesModel(double distance) {
-  const SimConfig sim;
+  const SimConfig sim = test::realisticSim();
   const CameraConfig cam;
   const RenderConfig& r = sim.render;
   const double fB = cam.depth.fx * cam.baseline;
@@ -277,7 +277,7 @@ TEST(D435Renderer, LegacyDepthNoiseIsIntelModel) {
 TEST(D435Renderer, DepthNoiseIsSpatiallyCorrelated) {
   for (const double sb : {3.2, 0.0}) {
     CameraConfig cam;
-    SimConfig sim;
+    SimConfig sim = test::realisticSim();
     wallScene(1.5, cam, sim);
     sim.render.depth_noise_correlation_px = sb;
     D435Renderer r(cam, sim);
@@ -304,6 +304,7 @@ TEST(D435Renderer, DisparityIsQuantisedIn32ndsOfAPixel) {
   cam.roll_deg = 10.0;  // every pixel a different depth
   SimConfig sim = quietSim();
   sim.render.disparity_step = 1.0 / 32.0;
+  sim.render.depth_noise_in_disparity = true;  // the steps are of disparity (the realistic preset sets both)
   const std::vector<BallState> none;
   const RgbdFrame f = renderOnce(cam, sim, sceneOf(none));
   const double fB = cam.depth.fx * cam.baseline;
@@ -637,7 +638,7 @@ TEST(D435Renderer, Depth848x480Works) {
 // The same inputs and seed give the same frame bytes; another seed gives other noise.
 TEST(D435Renderer, DeterministicGivenRng) {
   const CameraConfig cam;
-  SimConfig sim;
+  SimConfig sim = test::realisticSim();
   sim.render.sun_patches = 2;
   sim.render.walls = true;
   const std::vector<BallState> balls{ballAt(BallColor::Green, 0.8, 0.1), ballAt(BallColor::Orange, 1.9, -0.2)};

@@ -3,6 +3,7 @@
 #include <utility>
 #include <vector>
 
+#include "gk/config/config.hpp"
 #include "gk/sim/camera_model.hpp"
 
 namespace gk::test {
@@ -22,7 +23,11 @@ inline Scene sceneOf(const std::vector<BallState>& balls, std::vector<GroundBox>
   return s;
 }
 
-/// The rendered D435's depth as it was before issue 15 (Intel's constant-subpixel noise on z,
+/// The simulator of the realistic preset (gk/sim/presets.hpp): the rendered D435 fitted to
+/// Intel's recording, with exposure blur and the rolling shutter.
+inline SimConfig realisticSim() { return loadConfigFromString("", "realisticSim", {"sim.preset=realistic"}).sim; }
+
+/// The rendered D435's depth as it was before issue 15 (the ideal preset's, SimConfig{}) (Intel's constant-subpixel noise on z,
 /// independent per pixel, no disparity steps, 0.5 % lone holes, a 1-pixel far-side edge band
 /// at probability 0.5): for tests about something other than the camera's realism, whose
 /// bounds were set on that camera.
