@@ -11,7 +11,14 @@ std::optional<Config> loadCommandConfig(const ConfigOptions& options, const std:
   std::vector<std::string> sets = options.sets;
   sets.insert(sets.end(), extra.begin(), extra.end());
   try {
-    return loadConfig(options.path, sets, beneath);
+    Config config = loadConfig(options.path, sets, beneath);
+    if (!config.preset_overridden.empty()) {
+      std::string keys;
+      for (const std::string& k : config.preset_overridden) keys += (keys.empty() ? "" : ", ") + k;
+      spdlog::warn("sim.preset {}: {} of its settings are set by the configuration or --set instead: {}",
+                   choiceName(kSimPresetChoices, config.sim.preset), config.preset_overridden.size(), keys);
+    }
+    return config;
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     return std::nullopt;

@@ -986,6 +986,11 @@ Config loadLayers(const std::optional<std::string>& yaml, const std::string& sou
   for (const auto& assignment : overrides) {
     applyOverride(assignment, config, locations);
   }
+  for (const std::string_view setting : presetSettings(preset)) {
+    const std::string key(setting.substr(0, setting.find('=')));
+    const auto it = locations.find(key);
+    if (it != locations.end() && it->second.rfind("sim.preset=", 0) != 0) config.preset_overridden.push_back(key);
+  }
   if (!relations) return config;
   try {
     checkRelations(config);

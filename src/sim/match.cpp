@@ -1,7 +1,6 @@
 #include "gk/sim/match.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -355,7 +354,9 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       // (not the one seen most often: a lying ball of its colour is seen from the first
       // frame, while the thrown one is still under the hand).
       const Vec2 p_true = world.balls().size() > first ? world.balls()[first].p : shot.balls.front().p0;
-      double best = std::numeric_limits<double>::infinity();
+      // Metres: a track farther than this from the ball is another ball's (or none yet).
+      constexpr double kSameBall = 0.3;
+      double best = kSameBall;
       for (const TrackSummary& s : seedTracks(seed)) {
         if (s.color != color || !s.confirmed) continue;
         const double d = (s.p + s.v * (t - s.t) - p_true).norm();
@@ -364,7 +365,7 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
           sample.y_seed = s.goal_line_y;
         }
       }
-      best = std::numeric_limits<double>::infinity();
+      best = kSameBall;
       for (const FilteredBall& b : kalman.balls()) {
         if (b.color != color || !kalman.confirmed(b)) continue;
         const double d = (b.filter->ball().position(t) - p_true).norm();

@@ -47,6 +47,9 @@ struct Config {
   ArmConfig arm;
   SimConfig sim;
   LcmConfig lcm;
+  /// Not a key: the keys of sim.preset's settings that the file or --set set to their own
+  /// values (set by the loader), so that a run can say its preset was not all applied.
+  std::vector<std::string> preset_overridden;
 
   template <class V>
   void visit(V& v) {

@@ -3,12 +3,37 @@
 /// Header-only: the config loader applies them, and gk::config does not link gk::sim.
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "gk/sim/config.hpp"
 
 namespace gk {
 
 namespace preset_detail {
+
+// The rendered D435 fitted to Intel's recording (docs/physics.md, bench camera-model), in
+// both the realistic and the hard world.
+inline constexpr std::string_view kMeasuredRenderer[] = {
+    "sim.render.depth_noise_in_disparity=true",
+    "sim.render.depth_subpixel_slope=0.049",
+    "sim.render.depth_noise_correlation_px=3.2",
+    "sim.render.disparity_step=0.03125",
+    "sim.render.hole_probability=0.0018",
+    "sim.render.hole_cluster_rate=36.6",
+    "sim.render.edge_width=2",
+    "sim.render.edge_near_side=true",
+    "sim.render.edge_invalid_probability=0.65",
+    "sim.render.edge_flying_probability=0.35",
+    "sim.render.color_readout=0.015",
+    "sim.render.motion_samples=8",
+};
+
+/// `world`'s own settings, then the measured renderer's.
+inline std::vector<std::string_view> withMeasuredRenderer(std::span<const std::string_view> world) {
+  std::vector<std::string_view> all(world.begin(), world.end());
+  all.insert(all.end(), std::begin(kMeasuredRenderer), std::end(kMeasuredRenderer));
+  return all;
+}
 
 // Measured: the D435's exposure-to-host latency, its bursts and stalls, the servos and
 // calibration as a real robot has them, and a person's throw (hand, slide, a felt that is
@@ -35,19 +60,6 @@ inline constexpr std::string_view kRealistic[] = {
     "sim.ball.felt_tilt_max_deg=0.25",
     "sim.ball.seam_kick_max=0.02",
     "sim.shots.lying_balls_max=1",
-    // The rendered D435 fitted to Intel's recording (docs/physics.md, bench camera-model).
-    "sim.render.depth_noise_in_disparity=true",
-    "sim.render.depth_subpixel_slope=0.049",
-    "sim.render.depth_noise_correlation_px=3.2",
-    "sim.render.disparity_step=0.03125",
-    "sim.render.hole_probability=0.0018",
-    "sim.render.hole_cluster_rate=36.6",
-    "sim.render.edge_width=2",
-    "sim.render.edge_near_side=true",
-    "sim.render.edge_invalid_probability=0.65",
-    "sim.render.edge_flying_probability=0.35",
-    "sim.render.color_readout=0.015",
-    "sim.render.motion_samples=8",
 };
 
 // The test a demanding user would set: 1-6 m/s from 0.8-2.5 m, 100 ms with jitter and
@@ -84,18 +96,6 @@ inline constexpr std::string_view kHard[] = {
     "sim.shots.balls_per_shot_weights=[2, 1, 1]",
     "sim.shots.release_spread=1.0",
     "sim.shots.lying_balls_max=2",
-    "sim.render.depth_noise_in_disparity=true",
-    "sim.render.depth_subpixel_slope=0.049",
-    "sim.render.depth_noise_correlation_px=3.2",
-    "sim.render.disparity_step=0.03125",
-    "sim.render.hole_probability=0.0018",
-    "sim.render.hole_cluster_rate=36.6",
-    "sim.render.edge_width=2",
-    "sim.render.edge_near_side=true",
-    "sim.render.edge_invalid_probability=0.65",
-    "sim.render.edge_flying_probability=0.35",
-    "sim.render.color_readout=0.015",
-    "sim.render.motion_samples=8",
 };
 
 } // namespace preset_detail
@@ -104,10 +104,12 @@ inline constexpr std::string_view kHard[] = {
 /// configuration file and --set (the config loader); docs/physics.md gives their sources.
 inline std::span<const std::string_view> presetSettings(SimPreset preset) {
   using namespace preset_detail;
+  static const std::vector<std::string_view> realistic = withMeasuredRenderer(kRealistic);
+  static const std::vector<std::string_view> hard = withMeasuredRenderer(kHard);
   switch (preset) {
   case SimPreset::Ideal: return {};
-  case SimPreset::Realistic: return kRealistic;
-  case SimPreset::Hard: return kHard;
+  case SimPreset::Realistic: return realistic;
+  case SimPreset::Hard: return hard;
   }
   return {};
 }

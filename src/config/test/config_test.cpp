@@ -850,3 +850,15 @@ TEST(ConfigPreset, CommandDefaultsLieBeneath) {
 }
 
 } // namespace gk
+
+namespace gk {
+
+// The loader says which of the preset's keys the file or --set set instead, so a run can say its preset was not all applied.
+TEST(ConfigPreset, OverriddenKeysAreListed) {
+  EXPECT_TRUE(loadConfigFromString("", "test", {"sim.preset=hard"}).preset_overridden.empty());
+  const Config c = loadConfigFromString("camera:\n  latency: 0.05\n", "test", {"sim.preset=hard", "sim.shots.speed_max=3"});
+  EXPECT_EQ(c.preset_overridden, (std::vector<std::string>{"sim.shots.speed_max", "camera.latency"}));
+  EXPECT_TRUE(loadConfigFromString("camera:\n  latency: 0.05\n", "test").preset_overridden.empty());
+}
+
+} // namespace gk
