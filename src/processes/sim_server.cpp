@@ -222,6 +222,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
       const FrameDelivery delivery = cam.pipeline->next(t);
       if (delivery.lost) {
         ++stats_.frames_lost;
+        ++result.stats.frames_lost;
         continue;
       }
       if (cam.worker) {
