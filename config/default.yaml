@@ -356,6 +356,7 @@ sim:
     servo_speed: 0.0  # fraction, spread of each servo's true no-load speed
     servo_acceleration: 0.0  # fraction, spread of each servo's true acceleration
     supply_voltage: 12.0  # V at the servos (datasheets at 12 V)
+    backlash_deg: 0.0  # degrees, each servo's total gear play
     camera_position: 0.0  # m, std dev of the true camera position per axis
     camera_angle_deg: 0.0  # degrees, std dev of the true camera angles
 

@@ -63,25 +63,37 @@ const ServoModelData& servoModelData(ServoModelId id) {
   throw std::invalid_argument("servoModelData: unknown ServoModelId");
 }
 
-ServoMotion::ServoMotion(const ServoModelData& model, const JointConfig& joint) : model_(model), joint_(joint) {
+ServoMotion::ServoMotion(const ServoModelData& model, const JointConfig& joint)
+    : datasheet_(model), configured_(joint), model_(model), joint_(joint) {
   validate(model_, joint_);
   reset(0.0);
 }
 
-void ServoMotion::scalePlant(double speed_scale, double acceleration_scale) {
-  if (!(speed_scale > 0.0) || !(acceleration_scale > 0.0))
-    throw std::invalid_argument("ServoMotion::scalePlant: joint id " + std::to_string(joint_.id) + ": speed scale " +
-                                std::to_string(speed_scale) + " and acceleration scale " +
-                                std::to_string(acceleration_scale) + " must be > 0");
-  model_.no_load_speed *= speed_scale;
-  joint_.max_acceleration *= acceleration_scale;
+void ServoMotion::setPlantError(const ServoPlantError& e) {
+  const bool finite = std::isfinite(e.speed_scale) && std::isfinite(e.acceleration_scale) && std::isfinite(e.backlash);
+  if (!finite || !(e.speed_scale > 0.0) || !(e.acceleration_scale > 0.0) || !(e.backlash >= 0.0))
+    throw std::invalid_argument("ServoMotion::setPlantError: joint id " + std::to_string(joint_.id) + ": speed scale " +
+                                std::to_string(e.speed_scale) + " and acceleration scale " +
+                                std::to_string(e.acceleration_scale) + " must be > 0, backlash " +
+                                std::to_string(e.backlash) + " rad >= 0");
+  model_.no_load_speed = datasheet_.no_load_speed * e.speed_scale;
+  joint_.max_acceleration = configured_.max_acceleration * e.acceleration_scale;
+  backlash_ = e.backlash;
+  dragOutput();
 }
 
 void ServoMotion::reset(double q) {
   q_ = std::clamp(q, degToRad(joint_.min_deg), degToRad(joint_.max_deg));
+  out_ = q_;  // at rest with the play centred: the first move in either direction takes up half of it
   w_ = 0.0;
   goal_ = q_;  // unquantised on purpose: "at rest" means no drive at all
   pending_.clear();
+}
+
+void ServoMotion::dragOutput() {
+  // A massless output in a dead band: it stays put until the motor reaches either side of the play.
+  const double half = 0.5 * backlash_;
+  out_ = std::clamp(out_, q_ - half, q_ + half);
 }
 
 double ServoMotion::quantise(double q) const {
@@ -135,20 +147,25 @@ void ServoMotion::step(double t, double dt) {
     if (i > 0.0) apply_due(t + i * h);
     // Saturating P drive on the DC motor's torque-speed line: full torque at
     // standstill, none at the no-load speed (rad/s^2).
-    const double u = std::clamp((goal_ - q_) / band, -1.0, 1.0);
+    // The servo closes its loop on the output shaft's sensor, through the play.
+    const double u = std::clamp((goal_ - out_) / band, -1.0, 1.0);
     const double alpha = a_max * (u - w_ / w0);
     w_ += alpha * h;  // semi-implicit Euler: velocity first, then position with the new velocity
     q_ += w_ * h;
-    if (q_ < q_min || q_ > q_max) {
-      // Mechanical stop / angle limit: the joint stops dead, no bounce.
-      q_ = std::clamp(q_, q_min, q_max);
+    // Mechanical stop / angle limit on the output shaft: the joint stops dead, no bounce,
+    // with the motor at most half the play beyond it (so that the output can reach it).
+    const double half = 0.5 * backlash_;
+    if (q_ < q_min - half || q_ > q_max + half) {
+      q_ = std::clamp(q_, q_min - half, q_max + half);
       w_ = 0.0;
     }
+    dragOutput();
+    out_ = std::clamp(out_, q_min, q_max);
   }
 }
 
 double ServoMotion::presentPosition() const {
-  return jointAngle(joint_, nearestTick(model_, joint_, q_) * model_.radPerTick());
+  return jointAngle(joint_, nearestTick(model_, joint_, out_) * model_.radPerTick());
 }
 
 } // namespace gk

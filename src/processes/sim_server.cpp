@@ -70,7 +70,7 @@ SimServer::SimServer(const Config& config, lcm::LCM& lcm, lcm::LCM* frames)
     s.setValue("baud_rate", *reg);
     s.reset(q_ready[i]);
     const auto k = static_cast<std::size_t>(i);
-    s.scalePlant(runner_.plant().speed_scale[k], runner_.plant().acceleration_scale[k]);
+    s.setPlantError(runner_.plant().servos[k]);
   }
   // The servos move on the world's clock, not the wall clock: a world that falls behind
   // (a busy machine) must not give the arm extra time. The pty still times the packets.

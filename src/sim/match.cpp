@@ -72,7 +72,7 @@ std::unique_ptr<SimulatedServoBus> makeServoBus(const Config& c, const TruePlant
     bus = std::make_unique<SimServoBus>(c.arm);
     break;
   }
-  bus->scalePlant(plant.speed_scale, plant.acceleration_scale);
+  bus->setPlantError(plant.servos);
   return bus;
 }
 

@@ -24,8 +24,9 @@ TruePlant drawTruePlant(const Config& config) {
   for (std::size_t i = 0; i < 3; ++i) {
     const double u_speed = rng.uniform(-1.0, 1.0);
     const double u_accel = rng.uniform(-1.0, 1.0);
-    plant.speed_scale[i] = (1.0 + m.servo_speed * u_speed) * speedAtVoltage(m.supply_voltage);
-    plant.acceleration_scale[i] = (1.0 + m.servo_acceleration * u_accel) * torqueAtVoltage(m.supply_voltage);
+    plant.servos[i].speed_scale = (1.0 + m.servo_speed * u_speed) * speedAtVoltage(m.supply_voltage);
+    plant.servos[i].acceleration_scale = (1.0 + m.servo_acceleration * u_accel) * torqueAtVoltage(m.supply_voltage);
+    plant.servos[i].backlash = degToRad(m.backlash_deg);
   }
   std::vector<const CameraConfig*> configs{&config.camera};
   for (const CameraConfig& extra : config.extra_cameras) configs.push_back(&extra);

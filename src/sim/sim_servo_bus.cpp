@@ -25,8 +25,8 @@ BusResult SimServoBus::readPositions(JointAngles& q_present) {
   return {};
 }
 
-void SimServoBus::scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) {
-  for (std::size_t i = 0; i < 3; ++i) servos_[i].scalePlant(speed_scale[i], acceleration_scale[i]);
+void SimServoBus::setPlantError(const std::array<ServoPlantError, 3>& errors) {
+  for (std::size_t i = 0; i < 3; ++i) servos_[i].setPlantError(errors[i]);
 }
 
 JointAngles SimServoBus::truePositions() const {

@@ -25,10 +25,21 @@ struct ServoModelData {
 
 const ServoModelData& servoModelData(ServoModelId id);
 
+/// How a real servo differs from its datasheet (the simulator's model error, sim.model_error).
+struct ServoPlantError {
+  double speed_scale = 1.0;         ///< True no-load speed over the datasheet's (> 0).
+  double acceleration_scale = 1.0;  ///< True acceleration over the configured max_acceleration (> 0).
+  /// Radians, the gear train's total play between motor and output shaft (>= 0). The
+  /// position sensor and the link are on the output side, so after a reversal the motor
+  /// turns through the play before the link moves.
+  double backlash = 0.0;
+};
+
 /// One servo in position mode, in joint coordinates: a DC motor on its
 /// torque-speed line (acceleration a_max * (u - w / w_noload)) driven by the
 /// servo's saturating proportional controller u = clamp(error / band, -1, 1),
-/// goals quantised to the position resolution and applied after the command delay.
+/// goals quantised to the position resolution and applied after the command delay, with
+/// an optional backlash between motor and output shaft (ServoPlantError).
 /// Deterministic; time is passed in, never read.
 class ServoMotion {
 public:
@@ -47,22 +58,30 @@ public:
   /// The joint stops dead (speed zeroed) at its limits.
   void step(double t, double dt);
 
-  double position() const { return q_; }          ///< Radians, true joint angle.
-  double velocity() const { return w_; }          ///< Radians per second.
+  double position() const { return out_; }        ///< Radians, true joint (output shaft, link) angle.
+  double velocity() const { return w_; }          ///< Radians per second, the motor side's.
   double presentPosition() const;                 ///< Radians, as the servo reports it (quantised).
   double activeGoal() const { return goal_; }     ///< Radians, the goal the motor is driving to.
 
-  /// A servo that is not its datasheet (the simulator's model error, sim.model_error): its
-  /// no-load speed and its acceleration times these factors (> 0), from the next step on.
-  void scalePlant(double speed_scale, double acceleration_scale);
+  /// A servo that is not its datasheet (the simulator's model error, sim.model_error), from
+  /// the next step on; replaces any earlier error. Throws std::invalid_argument for a
+  /// non-positive or non-finite scale or a negative or non-finite backlash, naming the joint.
+  void setPlantError(const ServoPlantError& error);
 
 private:
   /// Goal joint angle (radians) as the Goal Position register can hold it.
   double quantise(double q) const;
 
+  /// Moves the output shaft as far as the motor at q_ drags it through the play.
+  void dragOutput();
+
+  ServoModelData datasheet_;  ///< As constructed; model_ is it under the plant error.
+  JointConfig configured_;
   ServoModelData model_;
   JointConfig joint_;
-  double q_ = 0.0;
+  double backlash_ = 0.0;     ///< Radians, total play.
+  double q_ = 0.0;            ///< Radians, the motor side (before the play).
+  double out_ = 0.0;          ///< Radians, the output shaft: within backlash_ / 2 of q_.
   double w_ = 0.0;
   double goal_ = 0.0;
   std::deque<std::pair<double, double>> pending_; ///< (time it acts, goal radians).
@@ -104,9 +123,8 @@ public:
   virtual void step(double dt) = 0;
   /// The true joint angles (radians).
   virtual JointAngles truePositions() const = 0;
-  /// Joint i's servo has speed_scale[i] times its datasheet no-load speed and
-  /// acceleration_scale[i] times its configured acceleration (ServoMotion::scalePlant).
-  virtual void scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) = 0;
+  /// Joint i's servo is not its datasheet but errors[i] (ServoMotion::setPlantError).
+  virtual void setPlantError(const std::array<ServoPlantError, 3>& errors) = 0;
 };
 
 } // namespace gk

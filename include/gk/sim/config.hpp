@@ -347,6 +347,9 @@ struct ModelErrorConfig {
   /// Volts at the servos. The datasheets' figures are at 12 V; at 11.1 V the MX-28 makes
   /// 50 rpm and 2.3 N m instead of 55 and 2.5 (-9 %, -8 %, reference.md), taken linear in volts.
   double supply_voltage = 12.0;
+  /// Degrees, each servo's total gear play (the same for every joint): the MX-28's
+  /// e-manual gives 20 arcmin = 0.33 deg (reference.md); the AX-12A's is not published.
+  double backlash_deg = 0.0;
   double camera_position = 0.0;  ///< Metres, std dev per axis of the true camera position about the configured one.
   double camera_angle_deg = 0.0; ///< Degrees, std dev of the true roll, pitch and yaw about the configured ones.
 
@@ -355,6 +358,7 @@ struct ModelErrorConfig {
     v.value("servo_speed", servo_speed, Range{0.0, 0.9}, "fraction, spread of each servo's true no-load speed");
     v.value("servo_acceleration", servo_acceleration, Range{0.0, 0.9}, "fraction, spread of each servo's true acceleration");
     v.value("supply_voltage", supply_voltage, Range{7.0, 14.8}, "V at the servos (datasheets at 12 V)");
+    v.value("backlash_deg", backlash_deg, Range{0.0, 5.0}, "degrees, each servo's total gear play");
     v.value("camera_position", camera_position, Range{0.0, 0.5}, "m, std dev of the true camera position per axis");
     v.value("camera_angle_deg", camera_angle_deg, Range{0.0, 20.0}, "degrees, std dev of the true camera angles");
   }

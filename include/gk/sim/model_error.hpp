@@ -5,13 +5,14 @@
 #include <array>
 #include <vector>
 
+#include "gk/arm/servo.hpp"
 #include "gk/config/config.hpp"
 
 namespace gk {
 
 struct TruePlant {
-  std::array<double, 3> speed_scale{1.0, 1.0, 1.0};        ///< Each joint's true no-load speed over the datasheet's.
-  std::array<double, 3> acceleration_scale{1.0, 1.0, 1.0}; ///< Each joint's true acceleration over the configured.
+  /// Each joint's true servo against its datasheet: shoulder, elbow, wrist.
+  std::array<ServoPlantError, 3> servos{};
   /// The cameras where they truly are: camera, then extra_cameras, in the configuration's order.
   std::vector<CameraConfig> cameras;
 };

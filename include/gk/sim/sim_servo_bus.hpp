@@ -23,7 +23,7 @@ public:
 
   /// The true joint angles (radians), for the physics.
   JointAngles truePositions() const override;
-  void scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) override;
+  void setPlantError(const std::array<ServoPlantError, 3>& errors) override;
 
 private:
   std::array<ServoMotion, 3> servos_;

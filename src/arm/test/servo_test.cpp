@@ -353,5 +353,61 @@ TEST(ServoMotion, RejectsInvalidJoint) {
   EXPECT_THROW(motionFor(j), std::invalid_argument);
 }
 
+// With gear play the servo still settles its output shaft on the goal (it senses the output),
+// and the output never strays more than half the play from the motor.
+TEST(ServoMotion, BacklashStillSettlesOnGoal) {
+  for (const Joint& j : defaultJoints()) {
+    ServoMotion m = motionFor(j.config);
+    const double play = degToRad(0.33);
+    m.setPlantError({1.0, 1.0, play});
+    m.reset(0.0);
+    m.command(0.0, degToRad(30.0));
+    for (int i = 0; i < 3000; ++i) m.step(i * 1e-3, 1e-3);
+    EXPECT_NEAR(m.position(), m.activeGoal(), 0.5 * j.tick) << j.name;
+  }
+}
+
+// After a reversal the motor turns through the play before the link moves: the link starts
+// back later than a servo without play, by about the time to cross it.
+TEST(ServoMotion, BacklashDelaysTheLinkAfterAReversal) {
+  const ArmConfig c;
+  const auto first_move = [&](double play) {
+    ServoMotion m = motionFor(c.shoulder);
+    m.setPlantError({1.0, 1.0, play});
+    m.reset(0.0);
+    m.command(0.0, degToRad(20.0));
+    double t = 0.0;
+    for (; t < 2.0; t += 1e-4) m.step(t, 1e-4);
+    const double settled = m.position();
+    m.command(t, degToRad(-20.0));
+    const double t_reverse = t;
+    for (; t < 4.0; t += 1e-4) {
+      m.step(t, 1e-4);
+      if (settled - m.position() > 1e-6) break;
+    }
+    return t - t_reverse;
+  };
+  const double none = first_move(0.0);
+  const double some = first_move(degToRad(0.33));
+  const double lots = first_move(degToRad(2.0));
+  EXPECT_GT(some, none + 1e-4);
+  EXPECT_GT(lots, some + 1e-3);
+  EXPECT_LT(lots, none + 0.05);  // 2 degrees at full acceleration from rest: a few tens of ms at most
+}
+
+// Bad plant errors are refused with the joint named: a zero scale, a negative or NaN backlash.
+TEST(ServoMotion, RejectsInvalidPlantError) {
+  const ArmConfig c;
+  ServoMotion m = motionFor(c.elbow);
+  EXPECT_THROW(m.setPlantError({0.0, 1.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(m.setPlantError({1.0, 1.0, -0.01}), std::invalid_argument);
+  try {
+    m.setPlantError({1.0, 1.0, std::nan("")});
+    ADD_FAILURE() << "a NaN backlash was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("joint id " + std::to_string(c.elbow.id)), std::string::npos) << e.what();
+  }
+}
+
 } // namespace
 } // namespace gk

@@ -52,9 +52,8 @@ BusResult EmulatedArmBus::writeGoals(const JointAngles& q_goal) { return driver_
 
 BusResult EmulatedArmBus::readPositions(JointAngles& q_present) { return driver_.readPositions(q_present); }
 
-void EmulatedArmBus::scalePlant(const std::array<double, 3>& speed_scale,
-                                const std::array<double, 3>& acceleration_scale) {
-  for (std::size_t i = 0; i < 3; ++i) servos_[i]->scalePlant(speed_scale[i], acceleration_scale[i]);
+void EmulatedArmBus::setPlantError(const std::array<ServoPlantError, 3>& errors) {
+  for (std::size_t i = 0; i < 3; ++i) servos_[i]->setPlantError(errors[i]);
 }
 
 JointAngles EmulatedArmBus::truePositions() const {

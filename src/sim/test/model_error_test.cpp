@@ -15,8 +15,9 @@ TEST(ModelError, DefaultsAreTheModel) {
   const Config c;
   const TruePlant p = drawTruePlant(c);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(p.speed_scale[i], 1.0);
-    EXPECT_EQ(p.acceleration_scale[i], 1.0);
+    EXPECT_EQ(p.servos[i].speed_scale, 1.0);
+    EXPECT_EQ(p.servos[i].acceleration_scale, 1.0);
+    EXPECT_EQ(p.servos[i].backlash, 0.0);
   }
   ASSERT_EQ(p.cameras.size(), 1u);
   EXPECT_EQ(p.cameras[0].position, c.camera.position);
@@ -34,12 +35,12 @@ TEST(ModelError, ServoSpreadWithinBoundsAndPerSeed) {
   const TruePlant other = drawTruePlant(c);
   bool differs = false;
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_GE(a.speed_scale[i], 0.8);
-    EXPECT_LE(a.speed_scale[i], 1.2);
-    EXPECT_GE(a.acceleration_scale[i], 0.8);
-    EXPECT_LE(a.acceleration_scale[i], 1.2);
-    EXPECT_EQ(a.speed_scale[i], b.speed_scale[i]);
-    differs = differs || a.speed_scale[i] != other.speed_scale[i];
+    EXPECT_GE(a.servos[i].speed_scale, 0.8);
+    EXPECT_LE(a.servos[i].speed_scale, 1.2);
+    EXPECT_GE(a.servos[i].acceleration_scale, 0.8);
+    EXPECT_LE(a.servos[i].acceleration_scale, 1.2);
+    EXPECT_EQ(a.servos[i].speed_scale, b.servos[i].speed_scale);
+    differs = differs || a.servos[i].speed_scale != other.servos[i].speed_scale;
   }
   EXPECT_TRUE(differs);
 }
@@ -49,8 +50,16 @@ TEST(ModelError, SupplyVoltageSlowsTheServos) {
   Config c;
   c.sim.model_error.supply_voltage = 11.1;
   const TruePlant p = drawTruePlant(c);
-  EXPECT_NEAR(p.speed_scale[0], 50.0 / 55.0, 1e-9);
-  EXPECT_NEAR(p.acceleration_scale[0], 2.3 / 2.5, 1e-9);
+  EXPECT_NEAR(p.servos[0].speed_scale, 50.0 / 55.0, 1e-9);
+  EXPECT_NEAR(p.servos[0].acceleration_scale, 2.3 / 2.5, 1e-9);
+}
+
+// sim.model_error.backlash_deg gives every joint's servo that much play, in radians.
+TEST(ModelError, BacklashReachesEveryJoint) {
+  Config c;
+  c.sim.model_error.backlash_deg = 0.33;
+  const TruePlant p = drawTruePlant(c);
+  for (const ServoPlantError& e : p.servos) EXPECT_NEAR(e.backlash, 0.33 * kPi / 180.0, 1e-12);
 }
 
 // A camera that is not where its calibration says reports a ball displaced by about the pose error.
@@ -81,7 +90,8 @@ TEST(ModelError, ScaledServoReachesLater) {
   const auto time_to_reach = [&](double speed_scale) {
     SimServoBus bus(arm);
     bus.reset({0.0, 0.0, 0.0});
-    bus.scalePlant({speed_scale, speed_scale, speed_scale}, {1.0, 1.0, 1.0});
+    const ServoPlantError e{speed_scale, 1.0, 0.0};
+    bus.setPlantError({e, e, e});
     bus.setTime(0.0);
     (void)bus.writeGoals({1.0, 0.0, 0.0});
     double t = 0.0;

@@ -43,7 +43,7 @@ public:
 
   /// The true joint angles (radians), for the physics.
   JointAngles truePositions() const override;
-  void scalePlant(const std::array<double, 3>& speed_scale, const std::array<double, 3>& acceleration_scale) override;
+  void setPlantError(const std::array<ServoPlantError, 3>& errors) override;
 
   /// Seconds of bus clock: the set time plus the bus time used since.
   double busClock() const { return link_.now(); }

@@ -58,8 +58,8 @@ public:
   void clearFaults();
 
   const ServoMotion& motion() const { return motion_; }
-  /// The simulator's model error: this servo is not its datasheet (ServoMotion::scalePlant).
-  void scalePlant(double speed_scale, double acceleration_scale) { motion_.scalePlant(speed_scale, acceleration_scale); }
+  /// The simulator's model error: this servo is not its datasheet (ServoMotion::setPlantError).
+  void setPlantError(const ServoPlantError& error) { motion_.setPlantError(error); }
   /// Puts the joint at rest at q (radians) with Goal Position where it is.
   void reset(double q);
   void step(double t, double dt) { motion_.step(t, dt); }
