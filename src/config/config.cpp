@@ -876,13 +876,14 @@ void checkRelations(const Config& c) {
   checkMinMax(s.lying_balls_min, s.lying_balls_max, "sim.shots.lying_balls_min", "sim.shots.lying_balls_max");
   checkMinMax(s.lying_distance_min, s.lying_distance_max, "sim.shots.lying_distance_min",
               "sim.shots.lying_distance_max");
-  // A ball placed where the arm can sweep would start inside the paddle or a link.
-  const double arm_sweep = c.arm.upper_length + c.arm.fore_length + c.arm.paddle_offset + 0.5 * c.arm.paddle_width;
-  if (s.lying_balls_max > 0 && !(s.lying_distance_min > arm_sweep + b.radius)) {
-    violated({"sim.shots.lying_distance_min", "arm.upper_length", "arm.fore_length"},
-             shortest(s.lying_distance_min) + " m is within the arm's sweep (" + shortest(arm_sweep + b.radius) +
-                 " m: arm.upper_length + fore_length + paddle_offset + half paddle_width + sim.ball.radius); a lying "
-                 "ball would start inside the arm");
+  // Lying balls are placed beyond the arm's sweep (a ball there would start inside the
+  // paddle or a link); what remains of lying_distance_min..max must not be empty.
+  const double keep_clear = c.arm.sweepRadius() + b.radius;
+  if (s.lying_balls_max > 0 && !(s.lying_distance_max > keep_clear)) {
+    violated({"sim.shots.lying_distance_max", "arm.upper_length", "arm.fore_length"},
+             shortest(s.lying_distance_max) + " m is within the arm's sweep (" + shortest(keep_clear) +
+                 " m: arm.upper_length + fore_length + paddle_offset + half paddle_width + sim.ball.radius); no "
+                 "lying ball could be placed outside the arm");
   }
 
   // The detector tells balls apart by colour, so the colours are a set drawn

@@ -107,7 +107,7 @@ bool SimServer::waitForArm(double timeout, const std::atomic<bool>& stop) {
 
 ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& stop) {
   const Config& c = config_;
-  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index);
+  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index, lyingKeepClear(c.arm, c.sim.ball));
   const std::vector<BallFate> unguarded = runUnguarded(c, shot);
   ShotResult result;
   result.index = index;

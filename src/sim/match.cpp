@@ -186,7 +186,7 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
                       " Hz is faster than the physics step (sim.physics_dt " + std::to_string(config_.sim.physics_dt) +
                       " s) can run");
   try {
-    (void)makeShot(config_.sim, config_.camera, config_.vision, config_.sim.seed, 0);
+    (void)makeShot(config_.sim, config_.camera, config_.vision, config_.sim.seed, 0, lyingKeepClear(config_.arm, config_.sim.ball));
   } catch (const std::runtime_error& e) {
     throw ConfigError(e.what());
   }
@@ -206,7 +206,7 @@ ShotResult MatchRunner::runShotRealTime(int index) const { return run(index, tru
 
 ShotResult MatchRunner::run(int index, bool real_time) const {
   const Config& c = config_;
-  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index);
+  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index, lyingKeepClear(c.arm, c.sim.ball));
   ShotResult result;
   result.index = index;
   const std::vector<BallFate> unguarded = runUnguarded(c, shot);
@@ -327,7 +327,7 @@ namespace gk {
 
 PredictionTrace MatchRunner::tracePrediction(int index) const {
   const Config& c = config_;
-  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index);
+  const Shot shot = makeShot(c.sim, c.camera, c.vision, c.sim.seed, index, lyingKeepClear(c.arm, c.sim.ball));
   PredictionTrace trace;
   trace.release = shot.balls.front();
   const BallColor color = trace.release.color;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -73,7 +74,8 @@ FeltState drawFelt(const BallConfig& ball, Rng rng) {
 
 } // namespace
 
-Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConfig& vision, int seed, int index) {
+Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConfig& vision, int seed, int index,
+              double keep_clear) {
   Rng rng = shotRng(seed, index, ShotStream::Balls);
   Rng count_rng = shotRng(seed, index, ShotStream::Count);
   Rng throw_rng = shotRng(seed, index, ShotStream::Throw);
@@ -130,8 +132,10 @@ Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConf
                                              static_cast<int>(sim.colors.size()) - 1)));
     l.rolling_decel = lying_rng.uniform(sim.ball.rolling_decel_min, sim.ball.rolling_decel_max);
     bool found = false;
-    for (int attempt = 0; attempt < 10000 && !found; ++attempt) {
-      const double r = lying_rng.uniform(sc.lying_distance_min, sc.lying_distance_max);
+    // Just beyond the sweep when the configured nearest distance is inside it (a long arm).
+    const double r_min = std::max(sc.lying_distance_min, std::nextafter(keep_clear, std::numeric_limits<double>::infinity()));
+    for (int attempt = 0; attempt < 10000 && !found && r_min < sc.lying_distance_max; ++attempt) {
+      const double r = lying_rng.uniform(r_min, sc.lying_distance_max);
       const double bearing = lying_rng.uniform(-0.5 * kPi, 0.5 * kPi);
       const Vec2 p = r * unitVector(bearing);
       if (!vision.volume.contains(Vec3(p.x(), p.y(), sim.ball.radius))) continue;
@@ -143,9 +147,10 @@ Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConf
       found = true;
     }
     if (!found)
-      throw std::runtime_error("sim.shots: no place for a lying ball " + std::to_string(sc.lying_distance_min) + "-" +
+      throw std::runtime_error("sim.shots: no place for a lying ball " + std::to_string(r_min) + "-" +
                                std::to_string(sc.lying_distance_max) +
-                               " m from the base inside the volume mask and clear of the other balls");
+                               " m from the base (sim.shots.lying_distance_min/max, beyond the arm's sweep) inside "
+                               "the volume mask and clear of the other balls");
     shot.lying.push_back(l);
   }
   return shot;

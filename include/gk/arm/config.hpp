@@ -128,6 +128,9 @@ struct ArmConfig {
   // The AX-12A's last tick, 1023, is 299.7 degrees: with its centre at 150 the wrist reaches +149.7.
   JointConfig wrist{3, ServoModelId::AX12A, -150.0, 149.7, 150.0, 1, 470.0, 0.004, 9.4};
 
+  /// Metres from the shoulder axis: the farthest any part of the paddle can sweep.
+  double sweepRadius() const { return upper_length + fore_length + paddle_offset + 0.5 * paddle_width; }
+
   template <class V>
   void visit(V& v) {
     v.value("upper_length", upper_length, Range{0.01, 1.0}, "m, shoulder to elbow");

@@ -2,6 +2,7 @@
 /// Random shots: where balls are released, how fast, and at which point of the goal mouth they are aimed.
 #include <vector>
 
+#include "gk/arm/config.hpp"
 #include "gk/common/rng.hpp"
 #include "gk/sim/config.hpp"
 #include "gk/sim/world.hpp"
@@ -66,10 +67,16 @@ inline Rng shotRng(int seed, int index, ShotStream purpose, std::uint64_t sub = 
 /// release_distance_min..max from the base, inside the volume mask and the camera's
 /// colour image; aim points are uniform on the goal mouth; speeds, decelerations, slips
 /// and hand times uniform in their ranges; the release times of balls after the first
-/// are in release order. Lying balls lie lying_distance_min..max from the base, inside
-/// the volume mask, clear of each other and of every release point. Throws std::runtime_error naming the settings if no
-/// release point can be found (e.g. a camera that cannot see the release ring).
-Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConfig& vision, int seed, int index);
+/// are in release order. Lying balls lie lying_distance_min..max from the base, and beyond
+/// `keep_clear` (metres: the arm's sweep plus a ball's radius, so that none starts inside
+/// the arm), inside the volume mask, clear of each other and of every release point.
+/// Throws std::runtime_error naming the settings if no release point or no place for a
+/// lying ball can be found (e.g. a camera that cannot see the release ring).
+Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConfig& vision, int seed, int index,
+              double keep_clear = 0.0);
+
+/// The keep_clear of makeShot for `config`'s arm and balls, metres.
+inline double lyingKeepClear(const ArmConfig& arm, const BallConfig& ball) { return arm.sweepRadius() + ball.radius; }
 
 /// The release time at which shots start, seconds: the arm settles in its ready pose first.
 inline constexpr double kFirstReleaseTime = 0.2;

@@ -693,13 +693,14 @@ TEST(Config, BadColoursAreRejected) {
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.balls_per_shot_min=3", "sim.shots.balls_per_shot_max=3"}));
 }
 
-// Lying balls must lie beyond the arm's sweep, or one would start inside the paddle; the
-// rule applies only when there are lying balls.
+// Lying balls are placed beyond the arm's sweep, so a range wholly inside it is refused
+// (a long arm with a near lying_distance_min is not); only when there are lying balls.
 TEST(Config, LyingBallsInsideArmSweepAreRejected) {
-  EXPECT_TRUE(failsWith("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=0.2"},
-                        {"sim.shots.lying_distance_min", "within the arm's sweep"}));
-  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_distance_min=0.2"}));
-  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=2"}));
+  EXPECT_TRUE(failsWith("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=0.1", "sim.shots.lying_distance_max=0.25"},
+                        {"sim.shots.lying_distance_max", "within the arm's sweep"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=0.2"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=1", "arm.upper_length=0.3", "arm.fore_length=0.3"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_distance_min=0.1", "sim.shots.lying_distance_max=0.25"}));
 }
 
 // validate() on its own checks a struct built in code, with key paths in the message.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <algorithm>
 #include <cmath>
 
@@ -177,6 +179,29 @@ TEST(Shots, LyingBallsPlaced) {
       for (const BallRelease& b : s.balls) EXPECT_GT((b.p0 - l.p).norm(), 2.0 * sim.ball.radius);
       for (std::size_t j = 0; j < k; ++j) EXPECT_GT((s.lying[j].p - l.p).norm(), 2.0 * sim.ball.radius);
     }
+  }
+}
+
+// A long arm's sweep reaches past lying_distance_min: lying balls are placed beyond it
+// (none starts inside the arm), and a ring the sweep covers whole is an error naming the keys.
+TEST(Shots, LyingBallsClearALongArm) {
+  SimConfig sim;
+  sim.shots.lying_balls_min = sim.shots.lying_balls_max = 2;
+  ArmConfig arm;
+  arm.upper_length = arm.fore_length = 0.35;
+  const double keep_clear = lyingKeepClear(arm, sim.ball);
+  ASSERT_GT(keep_clear, sim.shots.lying_distance_min);
+  for (int i = 0; i < 50; ++i) {
+    const Shot s = makeShot(sim, CameraConfig{}, VisionConfig{}, 4, i, keep_clear);
+    ASSERT_EQ(s.lying.size(), 2u);
+    for (const LyingBall& l : s.lying) EXPECT_GT(l.p.norm(), keep_clear);
+  }
+  sim.shots.lying_distance_max = keep_clear - 0.01;
+  try {
+    (void)makeShot(sim, CameraConfig{}, VisionConfig{}, 4, 0, keep_clear);
+    ADD_FAILURE() << "no room beyond the sweep, yet lying balls were placed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("lying_distance_min/max"), std::string::npos) << e.what();
   }
 }
 
