@@ -13,8 +13,9 @@ namespace {
 /// Seconds the joint takes to go from rest at `start` to within `tolerance` of `goal`
 /// for good: the last time it was outside the band, found by running the servo model
 /// until it rests inside it.
-double simulateMove(const JointConfig& joint, double start, double goal, double tolerance) {
+double simulateMove(const JointConfig& joint, const ServoPlantError& plant, double start, double goal, double tolerance) {
   ServoMotion m(servoModelData(joint.model), joint);
+  m.setPlantError(plant);
   m.reset(start);
   m.command(0.0, goal);
   // The goal as the servo holds it: clamped to the limits and to a whole tick.
@@ -41,11 +42,20 @@ double simulateMove(const JointConfig& joint, double start, double goal, double 
 } // namespace
 
 ReachModel::ReachModel(const ArmConfig& arm, double tolerance, double table_step)
+    : ReachModel(arm, tolerance, std::array<ServoPlantError, 3>{}, table_step) {}
+
+ReachModel::ReachModel(const ArmConfig& arm, double tolerance, const std::array<ServoPlantError, 3>& plant,
+                       double table_step)
     : arm_(arm), tolerance_(tolerance), step_(table_step) {
   if (!(tolerance > 0.0) || !(table_step > 0.0))
     throw std::invalid_argument("ReachModel: tolerance (" + std::to_string(tolerance) + " rad) and table step (" +
                                 std::to_string(table_step) + " rad) must be positive");
-  const std::array<const JointConfig*, 3> joints{&arm_.shoulder, &arm_.elbow, &arm_.wrist};
+  // Timed on the configured joints under the plant error; moveTime()'s braking is at the
+  // true acceleration too.
+  const std::array<const JointConfig*, 3> joints{&arm.shoulder, &arm.elbow, &arm.wrist};
+  arm_.shoulder.max_acceleration *= plant[0].acceleration_scale;
+  arm_.elbow.max_acceleration *= plant[1].acceleration_scale;
+  arm_.wrist.max_acceleration *= plant[2].acceleration_scale;
   for (std::size_t j = 0; j < 3; ++j) {
     const JointConfig& jc = *joints[j];
     const double lo = degToRad(jc.min_deg);
@@ -55,7 +65,7 @@ ReachModel::ReachModel(const ArmConfig& arm, double tolerance, double table_step
     for (std::size_t k = 0; k < n; ++k) {
       const double dq = std::min(range, static_cast<double>(k) * step_);
       // From the lower limit upwards: the motion is symmetric and this keeps every travel in range.
-      table_[j][k] = simulateMove(jc, lo, lo + dq, tolerance_);
+      table_[j][k] = simulateMove(jc, plant[j], lo, lo + dq, tolerance_);
     }
     // Settling into the band can be a little faster for a longer move (it arrives with more
     // speed); a planner needs times that never fall as the travel grows.

@@ -195,8 +195,13 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
   if (!controller.readyAngles())
     throw ConfigError("arm.ready: the ready pose (" + std::to_string(config_.arm.ready.x) + ", " +
                       std::to_string(config_.arm.ready.y) + ") m is out of the arm's reach or joint limits");
-  reach_ = makeReachModel(config_.planner, config_.arm);
   plant_ = drawTruePlant(config_);
+  // The oracle knows the robot as it truly is (its servos under sim.model_error), so that its
+  // figure bounds what a planner could do; every other planner has the datasheet's.
+  reach_ = config_.planner.kind == PlannerKind::Oracle
+               ? std::make_shared<const ReachModel>(config_.arm, degToRad(config_.planner.intercept.reach_tolerance_deg),
+                                                    plant_.servos)
+               : makeReachModel(config_.planner, config_.arm);
   (void)makePlanner(config_.planner, config_.arm, reach_);
 }
 

@@ -9,6 +9,7 @@
 #include "gk/arm/config.hpp"
 #include "gk/arm/controller.hpp"
 #include "gk/arm/kinematics.hpp"
+#include "gk/arm/servo.hpp"
 
 namespace gk {
 
@@ -26,6 +27,10 @@ public:
   /// `table_step` radians; a joint has arrived when it stays within `tolerance` radians
   /// of its goal. Throws std::invalid_argument for a non-positive tolerance or step.
   ReachModel(const ArmConfig& arm, double tolerance, double table_step = degToRad(0.5));
+  /// The same for servos that are not their datasheet (the simulator's true plant: the
+  /// oracle plans with it). Throws std::invalid_argument as ServoMotion::setPlantError does.
+  ReachModel(const ArmConfig& arm, double tolerance, const std::array<ServoPlantError, 3>& plant,
+             double table_step = degToRad(0.5));
 
   /// Seconds for joint j (0 shoulder, 1 elbow, 2 wrist) to travel |dq| radians from rest
   /// and settle, command delay included (linear between table entries).

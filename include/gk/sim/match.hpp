@@ -107,8 +107,8 @@ private:
   ShotResult run(int index, bool real_time) const;
 
   Config config_;
-  std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner.
-  TruePlant plant_; ///< The robot as it truly is this match (sim.model_error), against reach_'s datasheet.
+  std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner: the datasheet's, the true plant's for the oracle.
+  TruePlant plant_; ///< The robot as it truly is this match (sim.model_error).
 };
 
 /// Lays out shot's felt (slope, seam) and the balls lying on it in a new world, before any

@@ -90,5 +90,24 @@ TEST(ReachModel, RejectsBadTolerance) {
   EXPECT_THROW(ReachModel(ArmConfig{}, kTolerance, -1.0), std::invalid_argument);
 }
 
+// Timed on the true plant (the oracle's), a slower servo with play takes longer than the
+// datasheet's, and a plant without error gives exactly the datasheet's times.
+TEST(ReachModel, TrueServosTimeTheirOwnMoves) {
+  const ArmConfig arm;
+  const double tol = degToRad(1.5);
+  const ReachModel datasheet(arm, tol);
+  const ReachModel same(arm, tol, std::array<ServoPlantError, 3>{});
+  const ServoPlantError slow{0.8, 0.8, degToRad(0.5)};
+  const ReachModel truth(arm, tol, {slow, slow, slow});
+  for (int j = 0; j < 3; ++j) {
+    for (double dq : {0.05, 0.5, 1.5}) {
+      EXPECT_EQ(same.jointTime(j, dq), datasheet.jointTime(j, dq)) << j << " " << dq;
+      EXPECT_GT(truth.jointTime(j, dq), datasheet.jointTime(j, dq)) << j << " " << dq;
+    }
+  }
+  // A long move is mostly at top speed: about 1 / 0.8 of the time.
+  EXPECT_GT(truth.jointTime(0, 1.5), 1.15 * datasheet.jointTime(0, 1.5));
+}
+
 } // namespace
 } // namespace gk
