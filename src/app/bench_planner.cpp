@@ -122,28 +122,37 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
                                 config.sim.seed, choiceName(kSimPresetChoices, config.sim.preset), config.camera.name,
                                 choiceName(kSensorKindChoices, config.sim.sensor));
   out += "save rate, % of balls on target [95 % interval]\n";
-  out += fmt::format("{:<25} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", "speed band", "seed", "kalman", "oracle",
-                     "none", "kalman-oracle", "seed-oracle");
+  constexpr int kLabel = 30;  // "1.0-1.5 m/s ( 140 on target)", "2-ball shots ( 310 on target)"
+  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", "speed band", kLabel, "seed", "kalman",
+                     "oracle", "none", "kalman-oracle", "seed-oracle");
+  const auto row = [&](const std::string& name, const auto& band) {
+    out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n",
+                       fmt::format("{:<12} ({:>4} on target)", name, band(oracle).on_target), kLabel,
+                       pctInterval(band(boards[0])), pctInterval(band(boards[1])), pctInterval(band(oracle)),
+                       pctInterval(band(boards[3])), gap(band(boards[1]), band(oracle)), gap(band(boards[0]), band(oracle)));
+  };
   for (std::size_t b = 0; b <= oracle.bands().size(); ++b) {
     const bool all = b == oracle.bands().size();
     const auto band = [&](const Scoreboard& s) -> const BandScore& { return all ? s.total() : s.bands()[b]; };
     if (band(oracle).balls == 0) continue;
-    const std::string name =
-        all ? "all" : fmt::format("{:.1f}-{:.1f} m/s", band(oracle).min_speed, band(oracle).max_speed);
-    out += fmt::format("{:<10} ({:>4} on target) {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", name,
-                       band(oracle).on_target, pctInterval(band(boards[0])), pctInterval(band(boards[1])),
-                       pctInterval(band(oracle)), pctInterval(band(boards[3])), gap(band(boards[1]), band(oracle)),
-                       gap(band(boards[0]), band(oracle)));
+    row(all ? "all" : fmt::format("{:.1f}-{:.1f} m/s", band(oracle).min_speed, band(oracle).max_speed), band);
   }
-  out += fmt::format("{:<25} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f}\n", "wall time, s", seconds[0], seconds[1],
+  // Every planner meets the same shots, so the oracle's counts stand for all of them.
+  if (oracle.byBallsPerShot().size() > 1) {
+    for (std::size_t k = 0; k < oracle.byBallsPerShot().size(); ++k) {
+      const auto band = [&](const Scoreboard& s) -> const BandScore& { return s.byBallsPerShot()[k]; };
+      if (band(oracle).balls > 0) row(fmt::format("{}-ball shots", k + 1), band);
+    }
+  }
+  out += fmt::format("{:<{}} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f}\n", "wall time, s", kLabel, seconds[0], seconds[1],
                      seconds[2], seconds[3]);
   // Simulated time over the CPU time it took (wall time x threads): how much faster than
   // real time one core runs the match.
   const auto speed = [&](std::size_t k) {
     return seconds[k] > 0.0 ? fmt::format("{:.0f}x", simulated[k] / (seconds[k] * std::max(1, options.jobs))) : "-";
   };
-  out += fmt::format("{:<25} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", speed(0), speed(1), speed(2),
-                     speed(3));
+  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", kLabel, speed(0), speed(1),
+                     speed(2), speed(3));
   out += "goal-line crossing error, mm (balls that reached the line, both predicting)\n";
   out += "before crossing   balls   seed rms  median    kalman rms  median   kalman/seed (rms)\n";
   std::array<ErrorStats, 3> es;
@@ -171,6 +180,9 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
                        choiceName(kPlannerKindChoices, kKinds[k]), s.saveRate(), lo, hi, s.onTarget(), s.saves(),
                        seconds[k], simulated[k]);
       for (std::size_t b = 0; b < s.bands().size(); ++b) j += (b ? ", " : "") + Scoreboard::bandJson(s.bands()[b]);
+      j += "], \"by_balls_per_shot\": [";
+      for (std::size_t b = 0; b < s.byBallsPerShot().size(); ++b)
+        j += (b ? ", " : "") + Scoreboard::bandJson(s.byBallsPerShot()[b]);
       j += "]";
       if (kKinds[k] != PlannerKind::Oracle) {
         j += ", \"gap_to_oracle_points\": [";

@@ -56,6 +56,7 @@ Scoreboard::Scoreboard(double speed_max) {
 
 void Scoreboard::add(const ShotResult& shot) {
   ++shots_;
+  if (by_count_.size() < shot.balls.size()) by_count_.resize(shot.balls.size());
   for (const BallOutcome& o : shot.balls) {
     const double v = o.release.speed;
     auto count = [&](BandScore& b) {
@@ -64,6 +65,7 @@ void Scoreboard::add(const ShotResult& shot) {
       b.saves += o.saved() ? 1 : 0;
     };
     count(total_);
+    count(by_count_[shot.balls.size() - 1]);
     for (std::size_t i = 0; i < bands_.size(); ++i) {
       const bool top = i + 1 == bands_.size();
       if (v >= bands_[i].min_speed && (v < bands_[i].max_speed || (top && v <= bands_[i].max_speed))) count(bands_[i]);
@@ -91,6 +93,9 @@ std::string Scoreboard::table() const {
   for (const BandScore& b : bands_)
     if (b.balls > 0) row(fmt::format("{:.1f}-{:.1f} m/s", b.min_speed, b.max_speed), b);
   row("all", total_);
+  if (by_count_.size() > 1)
+    for (std::size_t k = 0; k < by_count_.size(); ++k)
+      if (by_count_[k].balls > 0) row(fmt::format("{}-ball shots", k + 1), by_count_[k]);
   if (deflected_in_ > 0) s += fmt::format("({} off-target balls deflected into the goal)\n", deflected_in_);
   if (lying_ > 0)
     s += fmt::format("({} balls lay on the pitch, not counted above: {} were set rolling, {} ended in the goal)\n",

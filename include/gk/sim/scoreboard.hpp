@@ -47,6 +47,9 @@ public:
   int saves() const { return total_.saves; }
   int goals() const { return goals_; }
   const std::vector<BandScore>& bands() const { return bands_; }
+  /// Entry k: the balls of shots that threw k + 1 balls (speed bounds 0), so that one-,
+  /// two- and three-ball shots are reported apart; as long as the most balls a shot threw.
+  const std::vector<BandScore>& byBallsPerShot() const { return by_count_; }
   double saveRate() const { return total_.saveRate(); }
   ReboundSummary rebounds() const;
 
@@ -72,6 +75,7 @@ private:
   int lying_in_goal_ = 0;///< Of those, balls that ended in the goal (not goals: nobody shot them).
   BandScore total_;
   std::vector<BandScore> bands_;
+  std::vector<BandScore> by_count_;
   std::vector<ShotResult> results_;
 };
 

@@ -43,4 +43,31 @@ TEST(Scoreboard, BandsReachSixMetresPerSecond) {
   EXPECT_EQ(s.bands()[3].balls, 0);
 }
 
+// Shots of one, two and three balls are scored apart, each ball in the entry of its shot's size.
+TEST(Scoreboard, ScoresShotsByBallCount) {
+  Scoreboard s;
+  const auto shot = [](int n, int saved) {
+    ShotResult r;
+    for (int k = 0; k < n; ++k) {
+      BallOutcome o;
+      o.release.speed = 2.0;
+      o.on_target = true;
+      o.fate = k < saved ? BallFate::Stopped : BallFate::Goal;
+      r.balls.push_back(o);
+    }
+    return r;
+  };
+  s.add(shot(1, 1));
+  s.add(shot(3, 1));
+  s.add(shot(1, 0));
+  ASSERT_EQ(s.byBallsPerShot().size(), 3u);
+  EXPECT_EQ(s.byBallsPerShot()[0].on_target, 2);
+  EXPECT_EQ(s.byBallsPerShot()[0].saves, 1);
+  EXPECT_EQ(s.byBallsPerShot()[1].balls, 0);
+  EXPECT_EQ(s.byBallsPerShot()[2].on_target, 3);
+  EXPECT_EQ(s.byBallsPerShot()[2].saves, 1);
+  EXPECT_NE(s.table().find("3-ball shots"), std::string::npos) << s.table();
+  EXPECT_EQ(s.table().find("2-ball shots"), std::string::npos) << s.table();
+}
+
 } // namespace gk
