@@ -340,6 +340,22 @@ sim:
     sun_patches: 0  # sunlit felt patches (depth holes); 0 = off
     sun_radius: 0.25  # m, radius of a sunlit patch
     sun_brightness: 3.0  # colour gain of sunlit felt
+    specular: 0.0  # ball highlight: specular * 255 * (n.h)^shininess DN on every channel; 0 = none
+    shininess: 60.0  # Blinn-Phong exponent of the ball highlight
+    ball_shadows: false  # balls shadow the felt and floor from the light (ambient only there)
+    skin_bgr: [205.0, 208.0, 210.0]  # BGR 0..255, throwers' hands and forearms
+    wall_bgr: [33.0, 35.0, 36.0]  # BGR 0..255, the felt walls
+    distractors: 0  # objects near a ball's hue at the felt's edges, inside the volume mask; 0 = none
+    distractor_size: [0.2, 0.1, 0.08]  # m, each distractor's length, width and height
+    distractor_bgr: [96.0, 131.0, 156.0]  # BGR 0..255, the distractors' colour
+    gain_spread: 0.0  # fraction, per-run colour gain uniform in 1 +- this
+    white_balance_spread: 0.0  # fraction, per-run blue and red gains (relative to green) uniform in 1 +- this
+    gain_drift: 0.0  # fraction, std dev of the colour gain's frame-to-frame drift
+    white_balance_drift: 0.0  # fraction, std dev of the blue and red gains' frame-to-frame drift
+    drift_time: 2.0  # s, time constant of the gain and white-balance drift
+    color_time_offset: 0.0  # s, colour mid-exposure minus depth mid-exposure
+    color_time_offset_spread: 0.0  # s, per-run colour-depth offset on top, uniform in +- this
+    unpaired_probability: 0.0  # per frame, probability the colour image is the previous colour frame
 
   # camera pipeline timing: latency jitter, stalls, lost frames, timestamp errors
   timing:

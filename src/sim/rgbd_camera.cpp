@@ -22,6 +22,8 @@ enum Material : std::uint8_t {
   kFloor,     // the lab floor outside the felt: no depth (report II.A)
   kWall,      // a vertical felt wall
   kArm,       // arm links, paddle, base
+  kSkin,      // throwers' hands and forearms
+  kDistractor,// objects near a ball's hue at the felt's edges
   kBall,      // kBall + BallColor index (green, blue, orange)
 };
 
@@ -159,6 +161,7 @@ struct D435Renderer::Impl {
     Vec3 v_W;  // m/s
     std::uint8_t material;
     PixelRect rect[2];
+    PixelRect shadow;  // colour pixels its shadow on the ground may cover
   };
 
   struct BoxObj {
@@ -166,6 +169,7 @@ struct D435Renderer::Impl {
     Vec2 center;
     Vec3 bmin, bmax;  // box frame: x along the heading, z up
     PixelRect rect[2];
+    std::uint8_t material;
   };
 
   CameraConfig camera;
@@ -173,8 +177,25 @@ struct D435Renderer::Impl {
   Imager imagers[2];  // 0 depth, 1 colour
   std::vector<Wall> walls;
   std::vector<Vec2> sun_centers;  // metres, frame W, on the felt
+  std::vector<BoxObj> distractor_boxes;  // the run's distractors, bounds in both imagers
   Vec3 light_W;
   std::array<std::array<float, 3>, 16> base_bgr{};  // per material
+  std::array<std::array<float, 3>, 16> frame_bgr{};  // per material, times the frame's channel gains
+  // Colour realism: the highlight, the shadows' shade, the run's gains and colour-time offset,
+  // the gains' drift (per renderer, so per shot), the frame's colour time and gains.
+  bool specular_on = false;
+  float spec_dn = 0.0f;        // DN at the highlight's centre
+  double spec_min_cos = 1.0;   // n.h below which the highlight is under 0.01 DN: not computed
+  float shadow_shade = 1.0f;   // ground colour factor in a ball's shadow
+  bool shadows_on = false;
+  std::array<double, 3> run_gain{1.0, 1.0, 1.0};  // B, G, R
+  double color_offset = 0.0;   // seconds, colour minus depth mid-exposure, this run
+  bool drift_on = false;
+  bool drift_started = false;
+  double drift_t = 0.0;        // seconds, the last frame's time
+  std::array<double, 3> drift{0.0, 0.0, 0.0};  // overall, blue, red: fractions
+  double color_shift = 0.0;    // seconds, this frame's colour instant minus t_exposure
+  std::array<double, 3> channel_gain{1.0, 1.0, 1.0};  // this frame's B, G, R gains
   std::vector<float> normal_table;       // unit variance
   std::vector<float> color_noise_table;  // DN: color_noise * normal
   double depth_k = 0.0;  // metres of RMS per metre^2 of depth (Intel's model times the scale)
@@ -204,6 +225,7 @@ struct D435Renderer::Impl {
   std::vector<float> row_alpha;    // colour: the front surface's coverage over the exposure (1 unless a moving ball)
   std::vector<std::uint8_t> row_bg_mat;  // and what a partly covering ball lets through
   std::vector<float> row_bg_shade;
+  std::vector<float> row_spec;     // colour: the highlight's DN (specular_on only)
   std::vector<int> row_partial;    // the colour row's pixels a moving ball covered for part of the exposure
   std::vector<float> row_noise;    // its noise, DN
 
@@ -237,8 +259,10 @@ struct D435Renderer::Impl {
     set(kFelt, cfg.felt_bgr, 1.0);
     set(kFeltSun, cfg.felt_bgr, cfg.sun_brightness);
     set(kFloor, cfg.floor_bgr, 1.0);
-    set(kWall, cfg.felt_bgr, 1.0);
+    set(kWall, cfg.wall_bgr, 1.0);
     set(kArm, cfg.arm_bgr, 1.0);
+    set(kSkin, cfg.skin_bgr, 1.0);
+    set(kDistractor, cfg.distractor_bgr, 1.0);
     set(static_cast<std::uint8_t>(kBall + static_cast<int>(BallColor::Green)), cfg.green_bgr, 1.0);
     set(static_cast<std::uint8_t>(kBall + static_cast<int>(BallColor::Blue)), cfg.blue_bgr, 1.0);
     set(static_cast<std::uint8_t>(kBall + static_cast<int>(BallColor::Orange)), cfg.orange_bgr, 1.0);
@@ -269,6 +293,62 @@ struct D435Renderer::Impl {
     row_bg_mat.resize(w);
     row_bg_shade.resize(w);
     row_noise.resize(3u * w);
+    row_spec.assign(w, 0.0f);
+    frame_bgr = base_bgr;
+
+    specular_on = cfg.specular > 0.0;
+    spec_dn = static_cast<float>(cfg.specular * 255.0);
+    if (specular_on) spec_min_cos = std::pow(0.01 / (cfg.specular * 255.0), 1.0 / cfg.shininess);
+    // The ground's colour is its colour lit (shade 1): in a shadow it keeps the ambient's share.
+    shadows_on = cfg.ball_shadows && light_W.z() > 1e-3;
+    shadow_shade = static_cast<float>(cfg.ambient / (cfg.ambient + (1.0 - cfg.ambient) * light_W.z()));
+    // Per run, from the seed (every shot of a match meets the same camera settings and light).
+    const std::uint64_t seed = static_cast<std::uint64_t>(sim.seed);
+    if (cfg.gain_spread > 0.0 || cfg.white_balance_spread > 0.0) {
+      Rng light_rng = Rng::stream(seed, 0x4C49474854474149ull);
+      const double g = 1.0 + cfg.gain_spread * light_rng.uniform(-1.0, 1.0);
+      const double wb_b = 1.0 + cfg.white_balance_spread * light_rng.uniform(-1.0, 1.0);
+      const double wb_r = 1.0 + cfg.white_balance_spread * light_rng.uniform(-1.0, 1.0);
+      run_gain = {g * wb_b, g, g * wb_r};
+    }
+    drift_on = cfg.gain_drift > 0.0 || cfg.white_balance_drift > 0.0;
+    color_offset = cfg.color_time_offset;
+    if (cfg.color_time_offset_spread > 0.0) {
+      Rng sync_rng = Rng::stream(seed, 0x434F4C4F52535943ull);
+      color_offset += cfg.color_time_offset_spread * sync_rng.uniform(-1.0, 1.0);
+    }
+    makeDistractors(seed);
+  }
+
+  // Distractor boxes along the felt's far edge (x_max) and sides (y_min, y_max), each edge
+  // as likely as its length, inset from it by 2 cm, along it; placed again until its centre
+  // projects into the colour image (what the camera does not see cannot distract it).
+  void makeDistractors(std::uint64_t seed) {
+    if (cfg.distractors <= 0) return;
+    Rng rng = Rng::stream(seed, 0x4449535452414354ull);
+    const double len = cfg.distractor_size[0], wid = cfg.distractor_size[1], hgt = cfg.distractor_size[2];
+    const double fx = cfg.felt_x_max - cfg.felt_x_min, fy = cfg.felt_y_max - cfg.felt_y_min;
+    const double inset = 0.5 * wid + 0.02;
+    for (int i = 0; i < cfg.distractors; ++i) {
+      GroundBox g;
+      for (int attempt = 0; attempt < 1000; ++attempt) {
+        const double s = rng.uniform(0.0, fy + 2.0 * fx);
+        if (s < fy) {
+          g.center = Vec2(cfg.felt_x_max - inset, cfg.felt_y_min + s);
+          g.heading = 0.5 * 3.14159265358979323846;
+        } else {
+          const bool left = s < fy + fx;
+          const double x = cfg.felt_x_min + (left ? s - fy : s - fy - fx);
+          g.center = Vec2(x, left ? cfg.felt_y_max - inset : cfg.felt_y_min + inset);
+          g.heading = 0.0;
+        }
+        const Vec3 p_I = imagers[1].X_IW * Vec3(g.center.x(), g.center.y(), 0.5 * hgt);
+        if (p_I.z() > 0.0 && imagers[1].K.inImage(imagers[1].K.project(p_I))) break;
+      }
+      g.half_extents = Vec2(0.5 * len, 0.5 * wid);
+      g.height = hgt;
+      distractor_boxes.push_back(makeBox(g, kDistractor));
+    }
   }
 
   // White noise (from the run's seed) blurred by a Gaussian of depth_noise_correlation_px,
@@ -356,12 +436,81 @@ struct D435Renderer::Impl {
     return static_cast<float>(cfg.ambient + (1.0 - cfg.ambient) * std::max(0.0, n_W.dot(light_W)));
   }
 
+  // The highlight's DN at unit normal n_W, seen along the unit ray direction d_unit.
+  float specularAt(const Vec3& n_W, const Vec3& d_unit) const {
+    const Vec3 h = (light_W - d_unit).normalized();
+    const double c = n_W.dot(h);
+    return c > spec_min_cos ? spec_dn * static_cast<float>(std::pow(c, cfg.shininess)) : 0.0f;
+  }
+
   // Seconds from t_exposure to the earliest / latest instant imager `which` renders a moving
-  // ball at (half the exposure, and half the rolling shutter's read-out for colour).
+  // ball at (half the exposure, and for colour half the rolling shutter's read-out and the
+  // frame's colour-depth offset).
   double maxOffset(int which) const {
-    if (cfg.motion_samples <= 1 && (which == 0 || cfg.color_readout == 0.0)) return 0.0;
+    const double shift = which == 1 ? std::abs(color_shift) : 0.0;
+    if (cfg.motion_samples <= 1 && (which == 0 || cfg.color_readout == 0.0) && shift == 0.0) return 0.0;
     const double e = cfg.motion_samples > 1 ? 0.5 * (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
-    return e + (which == 1 ? 0.5 * cfg.color_readout : 0.0);
+    return e + (which == 1 ? 0.5 * cfg.color_readout + shift : 0.0);
+  }
+
+  // A box with its bounds in both imagers.
+  BoxObj makeBox(const GroundBox& g, std::uint8_t material) const {
+    BoxObj o;
+    o.cos_h = std::cos(g.heading);
+    o.sin_h = std::sin(g.heading);
+    o.center = g.center;
+    o.bmin = Vec3(-g.half_extents.x(), -g.half_extents.y(), g.z_min);
+    o.bmax = Vec3(g.half_extents.x(), g.half_extents.y(), g.height);
+    o.material = material;
+    std::array<Vec3, 8> corners_W;
+    for (std::size_t k = 0; k < 8; ++k) {
+      const double lx = (k & 1u) ? o.bmax.x() : o.bmin.x();
+      const double ly = (k & 2u) ? o.bmax.y() : o.bmin.y();
+      const double lz = (k & 4u) ? o.bmax.z() : o.bmin.z();
+      corners_W[k] = Vec3(o.center.x() + o.cos_h * lx - o.sin_h * ly, o.center.y() + o.sin_h * lx + o.cos_h * ly, lz);
+    }
+    for (int i = 0; i < 2; ++i) {
+      std::array<Vec3, 8> corners_I;
+      for (std::size_t k = 0; k < 8; ++k) corners_I[k] = imagers[i].X_IW * corners_W[k];
+      o.rect[i] = projectedBounds(corners_I, imagers[i].K);
+    }
+    return o;
+  }
+
+  // Seconds from t_exposure to the instant colour row v is exposed at (its mid-exposure):
+  // the rolling shutter's place of the row, and the frame's colour-depth offset.
+  double rowTime(int v) const {
+    const int H = imagers[1].K.height;
+    const double readout = H > 1 ? cfg.color_readout * (static_cast<double>(v) / (H - 1) - 0.5) : 0.0;
+    return readout + color_shift;
+  }
+
+  // Per frame, before prepare(): the colour instant (paired or the previous colour frame) and
+  // the channel gains (the run's, times the drift's first-order random walk at time t).
+  void beginFrame(double t, Rng& rng) {
+    color_shift = color_offset;
+    if (cfg.unpaired_probability > 0.0 && rng.uniform() < cfg.unpaired_probability) color_shift -= 1.0 / camera.rate;
+    std::array<double, 3> g = run_gain;
+    if (drift_on) {
+      const double sd[3] = {cfg.gain_drift, cfg.white_balance_drift, cfg.white_balance_drift};
+      // The stationary distribution at the renderer's first frame (or after time went back).
+      const bool restart = !drift_started || !(t > drift_t);
+      const double a = restart ? 0.0 : std::exp(-(t - drift_t) / cfg.drift_time);
+      const double b = std::sqrt(1.0 - a * a);
+      for (std::size_t k = 0; k < 3; ++k) drift[k] = a * drift[k] + b * sd[k] * rng.normal();
+      drift_started = true;
+      drift_t = t;
+      const double overall = std::max(0.0, 1.0 + drift[0]);
+      g[0] *= overall * std::max(0.0, 1.0 + drift[1]);
+      g[1] *= overall;
+      g[2] *= overall * std::max(0.0, 1.0 + drift[2]);
+    }
+    if (g != channel_gain) {
+      channel_gain = g;
+      for (std::size_t m = 0; m < base_bgr.size(); ++m)
+        for (std::size_t k = 0; k < 3; ++k)
+          frame_bgr[m][k] = static_cast<float>(static_cast<double>(base_bgr[m][k]) * channel_gain[k]);
+    }
   }
 
   // Per frame: the scene's balls and boxes with their pixel bounds in both imagers.
@@ -385,30 +534,22 @@ struct D435Renderer::Impl {
                          imagers[i].X_IW.linear() * Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
           o.rect[i] = projectedBounds(corners, imagers[i].K);
         }
+        if (shadows_on) {
+          // The shadow of the ball's cube (swept over the colour instants) cast along the light onto z = 0.
+          const Vec3 reach_W = o.v_W * maxOffset(1);
+          std::array<Vec3, 16> corners;
+          for (std::size_t k = 0; k < 16; ++k) {
+            const Vec3 p = o.c_W + ((k & 8u) ? reach_W : Vec3(-reach_W)) +
+                           Vec3((k & 1u) ? R : -R, (k & 2u) ? R : -R, (k & 4u) ? R : -R);
+            corners[k] = imagers[1].X_IW * (p - (p.z() / light_W.z()) * light_W);
+          }
+          o.shadow = projectedBounds(corners, imagers[1].K);
+        }
         balls.push_back(o);
       }
     }
-    for (const GroundBox& g : scene.arm) {
-      BoxObj o;
-      o.cos_h = std::cos(g.heading);
-      o.sin_h = std::sin(g.heading);
-      o.center = g.center;
-      o.bmin = Vec3(-g.half_extents.x(), -g.half_extents.y(), g.z_min);
-      o.bmax = Vec3(g.half_extents.x(), g.half_extents.y(), g.height);
-      std::array<Vec3, 8> corners_W;
-      for (std::size_t k = 0; k < 8; ++k) {
-        const double lx = (k & 1u) ? o.bmax.x() : o.bmin.x();
-        const double ly = (k & 2u) ? o.bmax.y() : o.bmin.y();
-        const double lz = (k & 4u) ? o.bmax.z() : o.bmin.z();
-        corners_W[k] = Vec3(o.center.x() + o.cos_h * lx - o.sin_h * ly, o.center.y() + o.sin_h * lx + o.cos_h * ly, lz);
-      }
-      for (int i = 0; i < 2; ++i) {
-        std::array<Vec3, 8> corners_I;
-        for (std::size_t k = 0; k < 8; ++k) corners_I[k] = imagers[i].X_IW * corners_W[k];
-        o.rect[i] = projectedBounds(corners_I, imagers[i].K);
-      }
-      boxes.push_back(o);
-    }
+    for (const GroundBox& g : scene.arm) boxes.push_back(makeBox(g, g.surface == BoxSurface::Skin ? kSkin : kArm));
+    boxes.insert(boxes.end(), distractor_boxes.begin(), distractor_boxes.end());
   }
 
   bool inSun(double x, double y) const {
@@ -438,7 +579,7 @@ struct D435Renderer::Impl {
   [[gnu::noinline]] void castMovingBall(const BallObj& b, std::uint16_t ball_id, const Vec3& o, const Vec3& row, const PixelRect& r,
                       int samples, double exposure, double tau_row, bool depth, float* t_out, std::uint8_t* mat_out,
                       std::uint16_t* id_out, float* shade_out, float* alpha_out, std::uint8_t* bg_mat_out,
-                      float* bg_shade_out, std::vector<int>* partial) const {
+                      float* bg_shade_out, std::vector<int>* partial, float* spec_out) const {
     const double R = ballRadius;
     std::array<Vec3, kMaxSamples> m;
     std::array<double, kMaxSamples> k2;
@@ -453,7 +594,8 @@ struct D435Renderer::Impl {
       const double a = d.squaredNorm();
       const double behind = static_cast<double>(t_out[u]);
       int hits = 0;
-      double t_sum = 0.0, t_near = kInf, shade_sum = 0.0;
+      double t_sum = 0.0, t_near = kInf, shade_sum = 0.0, spec_sum = 0.0;
+      const Vec3 d_unit = spec_out != nullptr ? Vec3(d / std::sqrt(a)) : Vec3::Zero();
       for (std::size_t k = 0; k < static_cast<std::size_t>(samples); ++k) {
         const double bb = m[k].dot(d);
         const double disc = bb * bb - a * k2[k];
@@ -464,6 +606,7 @@ struct D435Renderer::Impl {
         t_sum += t;
         t_near = std::min(t_near, t);
         shade_sum += static_cast<double>(lambert((m[k] + t * d) / R));
+        if (spec_out != nullptr) spec_sum += static_cast<double>(specularAt((m[k] + t * d) / R, d_unit));
       }
       if (hits == 0 || (depth && 2 * hits < samples)) continue;
       if (alpha_out != nullptr) {
@@ -476,6 +619,7 @@ struct D435Renderer::Impl {
       mat_out[u] = b.material;
       id_out[u] = ball_id;
       shade_out[u] = static_cast<float>(shade_sum / hits);
+      if (spec_out != nullptr) spec_out[u] = static_cast<float>(spec_sum / hits);
     }
   }
 
@@ -485,7 +629,7 @@ struct D435Renderer::Impl {
   // over one later sets it back to 1).
   void castRow(int which, int v, float* t_out, std::uint8_t* mat_out, std::uint16_t* id_out, float* shade_out,
                float* alpha_out = nullptr, std::uint8_t* bg_mat_out = nullptr, float* bg_shade_out = nullptr,
-               std::vector<int>* partial = nullptr) const {
+               std::vector<int>* partial = nullptr, float* spec_out = nullptr) const {
     if (partial != nullptr) partial->clear();
     const Imager& im = imagers[which];
     const Vec3& o = im.o_W;
@@ -556,15 +700,14 @@ struct D435Renderer::Impl {
     std::uint16_t object_id = kObjectId;
     const int samples = std::clamp(cfg.motion_samples, 1, kMaxSamples);
     const double exposure = samples > 1 ? (which == 0 ? cfg.depth_exposure : cfg.color_exposure) : 0.0;
-    const double tau_row =
-        which == 1 && im.K.height > 1 ? cfg.color_readout * (static_cast<double>(v) / (im.K.height - 1) - 0.5) : 0.0;
+    const double tau_row = which == 1 ? rowTime(v) : 0.0;
     for (const BallObj& b : balls) {
       const std::uint16_t ball_id = object_id++;
       const PixelRect& r = b.rect[which];
       if (v < r.v0 || v > r.v1) continue;
       if (b.v_W.squaredNorm() > 0.0 && (exposure > 0.0 || tau_row != 0.0)) {
         castMovingBall(b, ball_id, o, row, r, samples, exposure, tau_row, which == 0, t_out, mat_out, id_out, shade_out,
-                       alpha_out, bg_mat_out, bg_shade_out, partial);
+                       alpha_out, bg_mat_out, bg_shade_out, partial, spec_out);
         continue;
       }
       const Vec3 m = o - b.c_W;
@@ -582,6 +725,7 @@ struct D435Renderer::Impl {
         id_out[u] = ball_id;
         shade_out[u] = lambert((m + t * d) / R);
         if (alpha_out != nullptr) alpha_out[u] = 1.0f;
+        if (spec_out != nullptr) spec_out[u] = specularAt((m + t * d) / R, d / std::sqrt(a));
       }
     }
     // Arm boxes (slab method in the box's frame), within their projected bounds.
@@ -621,10 +765,11 @@ struct D435Renderer::Impl {
         const Vec3 n_W(bx.cos_h * n_local.x() - bx.sin_h * n_local.y(), bx.sin_h * n_local.x() + bx.cos_h * n_local.y(),
                        n_local.z());
         t_out[u] = static_cast<float>(t0);
-        mat_out[u] = kArm;
+        mat_out[u] = bx.material;
         id_out[u] = box_id;
         shade_out[u] = lambert(n_W);
         if (alpha_out != nullptr) alpha_out[u] = 1.0f;
+        if (spec_out != nullptr) spec_out[u] = 0.0f;
       }
     }
   }
@@ -837,28 +982,66 @@ struct D435Renderer::Impl {
     }
   }
 
+  // Ball shadows in colour row v: a felt or floor pixel whose ground point g sees a ball
+  // between it and the light (the line g + s light_W, s > 0, passes within R of its centre
+  // at the row's instant) keeps the ambient share of its colour.
+  void shadeRow(int v) {
+    const Imager& im = imagers[1];
+    const Vec3& o = im.o_W;
+    const Vec3& row = im.row_term[static_cast<std::size_t>(v)];
+    const double tau = rowTime(v);
+    const double R2 = ballRadius * ballRadius;
+    for (const BallObj& b : balls) {
+      const PixelRect& r = b.shadow;
+      if (v < r.v0 || v > r.v1) continue;
+      const Vec3 c = b.c_W + tau * b.v_W;
+      for (int u = r.u0; u <= r.u1; ++u) {
+        const std::uint8_t m = row_mat[static_cast<std::size_t>(u)];
+        if (m != kFelt && m != kFloor) continue;
+        const Vec3 g = o + static_cast<double>(row_t[static_cast<std::size_t>(u)]) * (im.col_term[static_cast<std::size_t>(u)] + row);
+        const Vec3 w = c - g;
+        const double s = w.dot(light_W);
+        if (s > 0.0 && w.squaredNorm() - s * s < R2) row_shade[static_cast<std::size_t>(u)] = shadow_shade;
+      }
+    }
+  }
+
   void renderColor(Rng& bits, ColorImage& out) {
     const int W = camera.color.width;
     const int H = camera.color.height;
     const std::size_t n = 3u * static_cast<std::size_t>(W);
     float* __restrict f = row_bgr.data();
     float* __restrict e = row_noise.data();
+    float* spec = specular_on ? row_spec.data() : nullptr;
+    const float g0 = static_cast<float>(channel_gain[0]), g1 = static_cast<float>(channel_gain[1]),
+                g2 = static_cast<float>(channel_gain[2]);
     for (int v = 0; v < H; ++v) {
+      if (spec != nullptr) std::fill(row_spec.begin(), row_spec.begin() + W, 0.0f);
       castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data(), row_alpha.data(), row_bg_mat.data(),
-              row_bg_shade.data(), &row_partial);
+              row_bg_shade.data(), &row_partial, spec);
+      if (shadows_on) shadeRow(v);
       for (int u = 0; u < W; ++u) {
-        const auto& c = base_bgr[row_mat[static_cast<std::size_t>(u)]];
+        const auto& c = frame_bgr[row_mat[static_cast<std::size_t>(u)]];
         const float s = row_shade[static_cast<std::size_t>(u)];
         f[3 * u] = c[0] * s;
         f[3 * u + 1] = c[1] * s;
         f[3 * u + 2] = c[2] * s;
+      }
+      // The highlight: white light, through the same channel gains.
+      if (spec != nullptr) {
+        for (int u = 0; u < W; ++u) {
+          const float x = spec[u];
+          f[3 * u] += g0 * x;
+          f[3 * u + 1] += g1 * x;
+          f[3 * u + 2] += g2 * x;
+        }
       }
       // Where a moving ball covered a pixel for part of the exposure: its colour over what it passed.
       for (const int u : row_partial) {
         const std::size_t i = static_cast<std::size_t>(u);
         const float a = row_alpha[i];
         if (a >= 1.0f) continue;  // drawn over since
-        const auto& cb = base_bgr[row_bg_mat[i]];
+        const auto& cb = frame_bgr[row_bg_mat[i]];
         const float sb = row_bg_shade[i];
         for (std::size_t ch = 0; ch < 3; ++ch) f[3 * i + ch] = a * f[3 * i + ch] + (1.0f - a) * (cb[ch] * sb);
       }
@@ -878,6 +1061,8 @@ struct D435Renderer::Impl {
 D435Renderer::D435Renderer(const CameraConfig& camera, const SimConfig& sim)
     : impl_(std::make_unique<Impl>(camera, sim)) {}
 D435Renderer::~D435Renderer() = default;
+double D435Renderer::lastColorShift() const { return impl_->color_shift; }
+std::array<double, 3> D435Renderer::lastColorGains() const { return impl_->channel_gain; }
 D435Renderer::D435Renderer(D435Renderer&&) noexcept = default;
 D435Renderer& D435Renderer::operator=(D435Renderer&&) noexcept = default;
 
@@ -885,6 +1070,7 @@ void D435Renderer::render(const Scene& scene, double t_exposure, std::int64_t fr
                           RgbdFrame& out) {
   Impl& m = *impl_;
   m.ballRadius = scene.ball_radius;
+  m.beginFrame(t_exposure, rng);
   m.prepare(scene);
   const CameraConfig& c = m.camera;
   out.camera = c.name;

@@ -257,6 +257,67 @@ struct RenderConfig {
   int sun_patches = 0;
   double sun_radius = 0.25;     ///< Metres, radius of each patch on the felt [E].
   double sun_brightness = 3.0;  ///< Colour gain of sunlit felt [E] (V 35 becomes about 105).
+  /// The keys from here to unpaired_probability are the colour image's realism (issue 15):
+  /// each defaults to off, the ideal renderer; the realistic and hard presets set them
+  /// (gk/sim/presets.hpp; sources in docs/physics.md).
+  /// Blinn-Phong highlight on the balls: specular * 255 * max(0, n.h)^shininess DN added to
+  /// every channel, h the unit half vector between light_direction and the direction to the
+  /// camera, so that its centre saturates towards white and leaves the HSV ranges [E: a
+  /// glossy cover (n = 1.5, 4 % Fresnel reflection) under a ceiling panel peaks at ~1.7x the
+  /// diffuse white, the dimples break it up; realistic 1.0]. 0 = no highlight.
+  double specular = 0.0;
+  /// Blinn-Phong exponent of the highlight: half its peak at 8.7 degrees between n and h for
+  /// 60 [E: a ceiling panel's ~10 degrees, widened by the dimples; realistic 60].
+  double shininess = 60.0;
+  /// Ground pixels (felt and floor) whose ray towards the light hits a ball are lit by the
+  /// ambient light alone: ambient / (ambient + (1 - ambient) * light_z) of their colour
+  /// [geometry]. Sunlit felt keeps the sun. false = no shadows [realistic: true].
+  bool ball_shadows = false;
+  /// BGR of the throwers' hands and forearms (BoxSurface::Skin). Default: the arm's grey, as
+  /// before there were skin boxes [realistic: the ColorChecker's light-skin patch, D].
+  std::array<double, 3> skin_bgr{205.0, 208.0, 210.0};
+  /// BGR of the felt walls (walls: true). Default: the felt's.
+  std::array<double, 3> wall_bgr{33.0, 35.0, 36.0};
+  /// Objects near a ball's hue standing on the felt, inside the detector's volume mask: boxes
+  /// at the felt's far and side edges where the colour camera sees them, placed from sim.seed
+  /// when the renderer is built (bags, boxes, a jacket at the edge of a stand) [E]. They do not
+  /// collide. 0 = none [realistic: 2].
+  int distractors = 0;
+  /// Metres: each distractor's length (along the edge), width and height [E: a bag or a box;
+  /// below the volume mask's 0.10 m top so that all of it is inside].
+  std::array<double, 3> distractor_size{0.2, 0.1, 0.08};
+  /// BGR of the distractors, lit [D: the yellow wall of Intel's recording, the median of its
+  /// 16-pixel blocks: OpenCV HSV 18/98/156, inside the orange hue range, 22 counts of
+  /// saturation below the orange minimum; docs/physics.md].
+  std::array<double, 3> distractor_bgr{96.0, 131.0, 156.0};
+  /// Fraction: the colour image's overall gain (auto exposure's error) is drawn once per run
+  /// (from sim.seed) uniform in 1 +- this. 0 = exact [realistic: 0.1].
+  double gain_spread = 0.0;
+  /// Fraction: the blue and red channels' gains relative to green (auto white balance's
+  /// error) are drawn once per run uniform in 1 +- this each. 0 = exact [realistic: 0.05].
+  double white_balance_spread = 0.0;
+  /// Fraction: standard deviation of the overall gain's slow drift frame to frame (auto
+  /// exposure hunting), a first-order random walk with time constant drift_time around the
+  /// run's gain. 0 = none [realistic: 0.02].
+  double gain_drift = 0.0;
+  /// Fraction: likewise for the blue and red gains, each its own walk (auto white balance
+  /// hunting). 0 = none [realistic: 0.01].
+  double white_balance_drift = 0.0;
+  /// Seconds: the drifts' time constant (their correlation falls by 1/e over it) [E: auto
+  /// exposure and white balance settle over about a second; realistic 2].
+  double drift_time = 2.0;
+  /// Seconds: the colour image's mid-exposure time minus the depth image's, the same for
+  /// every frame (the D435's colour and depth sensors are not synchronised; the SDK pairs
+  /// frames by timestamp). 0 = simultaneous [hard: 0.0083, half a frame at 60 fps].
+  double color_time_offset = 0.0;
+  /// Seconds: a per-run offset on top, uniform in +-this, drawn from sim.seed (the phase
+  /// between two free-running 60 fps sensors paired to the nearest frame: up to half a frame)
+  /// [E; realistic: 0.0083]. 0 = none.
+  double color_time_offset_spread = 0.0;
+  /// Per frame: probability that the colour image is the previous colour frame's, exposed
+  /// 1 / camera.rate earlier than the pairing offset says (the syncer paired a late or lost
+  /// colour frame's predecessor). 0 = always paired [realistic: 0.005].
+  double unpaired_probability = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -305,6 +366,28 @@ struct RenderConfig {
     v.value("sun_patches", sun_patches, Range{0, 100}, "sunlit felt patches (depth holes); 0 = off");
     v.value("sun_radius", sun_radius, Range{0.0, 5.0}, "m, radius of a sunlit patch");
     v.value("sun_brightness", sun_brightness, Range{1.0, 10.0}, "colour gain of sunlit felt");
+    v.value("specular", specular, Range{0.0, 10.0},
+            "ball highlight: specular * 255 * (n.h)^shininess DN on every channel; 0 = none");
+    v.value("shininess", shininess, Range{1.0, 10000.0}, "Blinn-Phong exponent of the ball highlight");
+    v.value("ball_shadows", ball_shadows, "balls shadow the felt and floor from the light (ambient only there)");
+    v.value("skin_bgr", skin_bgr, bgr, "BGR 0..255, throwers' hands and forearms");
+    v.value("wall_bgr", wall_bgr, bgr, "BGR 0..255, the felt walls");
+    v.value("distractors", distractors, Range{0, 50},
+            "objects near a ball's hue at the felt's edges, inside the volume mask; 0 = none");
+    v.value("distractor_size", distractor_size, Range{0.01, 1.0}, "m, each distractor's length, width and height");
+    v.value("distractor_bgr", distractor_bgr, bgr, "BGR 0..255, the distractors' colour");
+    v.value("gain_spread", gain_spread, Range{0.0, 0.9}, "fraction, per-run colour gain uniform in 1 +- this");
+    v.value("white_balance_spread", white_balance_spread, Range{0.0, 0.9},
+            "fraction, per-run blue and red gains (relative to green) uniform in 1 +- this");
+    v.value("gain_drift", gain_drift, Range{0.0, 0.5}, "fraction, std dev of the colour gain's frame-to-frame drift");
+    v.value("white_balance_drift", white_balance_drift, Range{0.0, 0.5},
+            "fraction, std dev of the blue and red gains' frame-to-frame drift");
+    v.value("drift_time", drift_time, Range{0.01, 1000.0}, "s, time constant of the gain and white-balance drift");
+    v.value("color_time_offset", color_time_offset, Range{-0.1, 0.1}, "s, colour mid-exposure minus depth mid-exposure");
+    v.value("color_time_offset_spread", color_time_offset_spread, Range{0.0, 0.1},
+            "s, per-run colour-depth offset on top, uniform in +- this");
+    v.value("unpaired_probability", unpaired_probability, Range{0.0, 1.0},
+            "per frame, probability the colour image is the previous colour frame");
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 /// The simulated RealSense D435: renders colour and depth of the simulated scene, and a
 /// SimCamera that runs the real ball detector on what it renders.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -25,6 +26,11 @@ public:
   D435Renderer& operator=(D435Renderer&&) noexcept;
 
   void render(const Scene& scene, double t_exposure, std::int64_t frame_number, Rng& rng, RgbdFrame& out);
+  /// Seconds from the last frame's t_exposure to its colour image's mid-exposure (the colour-depth
+  /// offset, one frame period earlier for an unpaired frame), rolling shutter aside.
+  double lastColorShift() const;
+  /// The last frame's colour channel gains, B, G, R (1 without gain or white-balance error).
+  std::array<double, 3> lastColorGains() const;
 
 private:
   struct Impl;

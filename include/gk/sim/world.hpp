@@ -1,6 +1,7 @@
 #pragma once
 /// The simulated world: golf balls rolling on the felt and the arm as kinematic
 /// bodies, through Box2D, seen from above (frame W's ground plane).
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -12,6 +13,12 @@
 
 namespace gk {
 
+/// What a GroundBox is made of, for the rendered camera's colour.
+enum class BoxSurface : std::uint8_t {
+  Plastic, ///< The arm's printed links, paddle and base (sim.render.arm_bgr).
+  Skin,    ///< A thrower's hand and forearm (sim.render.skin_bgr).
+};
+
 /// A box above the ground: footprint centre, heading and half extents, and the heights
 /// of its underside and top. Metres, radians, frame W.
 struct GroundBox {
@@ -20,6 +27,7 @@ struct GroundBox {
   Vec2 half_extents{0.0, 0.0};
   double height = 0.0;  ///< Top, metres above the felt.
   double z_min = 0.0;   ///< Underside, metres above the felt.
+  BoxSurface surface = BoxSurface::Plastic;
 };
 
 /// The felt of one shot: its slope and its seam (sim.ball.felt_tilt_max_deg, seam_*).

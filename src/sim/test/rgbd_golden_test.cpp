@@ -54,8 +54,20 @@ TEST(D435RendererGolden, IdealFramesUnchanged) {
   SimConfig dressed;
   dressed.render.walls = true;
   dressed.render.sun_patches = 3;
-  // And the measured renderer's depth, exposure blur and rolling shutter.
+  // And the measured renderer's depth, exposure blur and rolling shutter, with the colour keys off.
   SimConfig measured = test::realisticSim();
+  const RenderConfig off;
+  measured.render.specular = off.specular;
+  measured.render.ball_shadows = off.ball_shadows;
+  measured.render.skin_bgr = off.skin_bgr;
+  measured.render.distractors = off.distractors;
+  measured.render.gain_spread = off.gain_spread;
+  measured.render.white_balance_spread = off.white_balance_spread;
+  measured.render.gain_drift = off.gain_drift;
+  measured.render.white_balance_drift = off.white_balance_drift;
+  measured.render.color_time_offset = off.color_time_offset;
+  measured.render.color_time_offset_spread = off.color_time_offset_spread;
+  measured.render.unpaired_probability = off.unpaired_probability;
   const std::uint64_t a = renderHash(plain), b = renderHash(dressed), c = renderHash(measured);
   std::printf("hashes: 0x%016llx 0x%016llx 0x%016llx\n", static_cast<unsigned long long>(a),
               static_cast<unsigned long long>(b), static_cast<unsigned long long>(c));
