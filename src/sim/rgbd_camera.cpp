@@ -1012,11 +1012,19 @@ struct D435Renderer::Impl {
     const std::size_t n = 3u * static_cast<std::size_t>(W);
     float* __restrict f = row_bgr.data();
     float* __restrict e = row_noise.data();
-    float* spec = specular_on ? row_spec.data() : nullptr;
+    // Highlights only where balls are: the union of their colour bounds.
+    PixelRect sr{W, -1, H, -1};
+    if (specular_on)
+      for (const BallObj& b : balls) {
+        const PixelRect& r = b.rect[1];
+        if (r.u0 > r.u1 || r.v0 > r.v1) continue;
+        sr = {std::min(sr.u0, r.u0), std::max(sr.u1, r.u1), std::min(sr.v0, r.v0), std::max(sr.v1, r.v1)};
+      }
     const float g0 = static_cast<float>(channel_gain[0]), g1 = static_cast<float>(channel_gain[1]),
                 g2 = static_cast<float>(channel_gain[2]);
     for (int v = 0; v < H; ++v) {
-      if (spec != nullptr) std::fill(row_spec.begin(), row_spec.begin() + W, 0.0f);
+      float* spec = v >= sr.v0 && v <= sr.v1 ? row_spec.data() : nullptr;
+      if (spec != nullptr) std::fill(spec + sr.u0, spec + sr.u1 + 1, 0.0f);
       castRow(1, v, row_t.data(), row_mat.data(), row_id.data(), row_shade.data(), row_alpha.data(), row_bg_mat.data(),
               row_bg_shade.data(), &row_partial, spec);
       if (shadows_on) shadeRow(v);
@@ -1029,7 +1037,7 @@ struct D435Renderer::Impl {
       }
       // The highlight: white light, through the same channel gains.
       if (spec != nullptr) {
-        for (int u = 0; u < W; ++u) {
+        for (int u = sr.u0; u <= sr.u1; ++u) {
           const float x = spec[u];
           f[3 * u] += g0 * x;
           f[3 * u + 1] += g1 * x;
