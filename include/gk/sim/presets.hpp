@@ -28,10 +28,46 @@ inline constexpr std::string_view kMeasuredRenderer[] = {
     "sim.render.motion_samples=8",
 };
 
-/// `world`'s own settings, then the measured renderer's.
-inline std::vector<std::string_view> withMeasuredRenderer(std::span<const std::string_view> world) {
+// The colour image's realism (issue 15): highlights, shadows, the camera's gain and white
+// balance, skin, objects near a ball's hue, and colour frames not exposed with their depth.
+inline constexpr std::string_view kRealisticColour[] = {
+    "sim.render.specular=1.0",
+    "sim.render.shininess=60",
+    "sim.render.ball_shadows=true",
+    "sim.render.skin_bgr=[130, 150, 194]",
+    "sim.render.distractors=2",
+    "sim.render.gain_spread=0.1",
+    "sim.render.white_balance_spread=0.05",
+    "sim.render.gain_drift=0.02",
+    "sim.render.white_balance_drift=0.01",
+    "sim.render.drift_time=2.0",
+    "sim.render.color_time_offset_spread=0.0083",
+    "sim.render.unpaired_probability=0.005",
+};
+
+// Harder: a brighter, wider highlight, darker skin nearer the orange range, more distractors,
+// twice the gain and white-balance errors, the worst colour-depth phase, more unpaired frames.
+inline constexpr std::string_view kHardColour[] = {
+    "sim.render.specular=2.0",
+    "sim.render.shininess=30",
+    "sim.render.ball_shadows=true",
+    "sim.render.skin_bgr=[68, 82, 115]",
+    "sim.render.distractors=4",
+    "sim.render.gain_spread=0.2",
+    "sim.render.white_balance_spread=0.1",
+    "sim.render.gain_drift=0.04",
+    "sim.render.white_balance_drift=0.02",
+    "sim.render.drift_time=1.0",
+    "sim.render.color_time_offset=0.0083",
+    "sim.render.unpaired_probability=0.02",
+};
+
+/// `world`'s own settings, then the measured renderer's, then `colour`'s.
+inline std::vector<std::string_view> withMeasuredRenderer(std::span<const std::string_view> world,
+                                                          std::span<const std::string_view> colour) {
   std::vector<std::string_view> all(world.begin(), world.end());
   all.insert(all.end(), std::begin(kMeasuredRenderer), std::end(kMeasuredRenderer));
+  all.insert(all.end(), colour.begin(), colour.end());
   return all;
 }
 
@@ -104,8 +140,8 @@ inline constexpr std::string_view kHard[] = {
 /// configuration file and --set (the config loader); docs/physics.md gives their sources.
 inline std::span<const std::string_view> presetSettings(SimPreset preset) {
   using namespace preset_detail;
-  static const std::vector<std::string_view> realistic = withMeasuredRenderer(kRealistic);
-  static const std::vector<std::string_view> hard = withMeasuredRenderer(kHard);
+  static const std::vector<std::string_view> realistic = withMeasuredRenderer(kRealistic, kRealisticColour);
+  static const std::vector<std::string_view> hard = withMeasuredRenderer(kHard, kHardColour);
   switch (preset) {
   case SimPreset::Ideal: return {};
   case SimPreset::Realistic: return realistic;
