@@ -458,6 +458,13 @@ void wallScene(CameraConfig& cam, SimConfig& sim, double wall_x, double yaw_deg)
   sim.render.felt_y_min = -15.0;
   sim.render.felt_y_max = 15.0;
   sim.render.sun_patches = 0;
+  // Depth alone: the colour image's per-frame draws (unpaired frames, gain drift) would
+  // shift the depth noise's realisation on the frames' random stream, and distractors stand
+  // in the scene.
+  sim.render.distractors = 0;
+  sim.render.unpaired_probability = 0.0;
+  sim.render.gain_drift = 0.0;
+  sim.render.white_balance_drift = 0.0;
 }
 
 // Statistics of two rendered frames; with `narrow`, also those of blocks within 10 % of
