@@ -64,6 +64,21 @@ struct BenchCameraModelOptions {
 /// `goalkeeper bench camera-model`: the rendered D435's depth statistics against a recording's.
 int runBenchCameraModel(const BenchCameraModelOptions& options);
 
+struct BenchDetectionModelOptions {
+  ConfigOptions config;
+  int sequences = 20;              ///< Sequences per (range, speed) cell.
+  int frames = 8;                  ///< Consecutive frames per sequence.
+  int seed = -1;                   ///< -1: the configuration's sim.seed.
+  bool model_only = false;         ///< Only the detection-level model (no rendering).
+  std::vector<double> range_edges; ///< Metres, bin edges; empty: DetectionStatsOptions' defaults.
+  std::vector<double> speed_edges; ///< m/s, bin edges (0, 0 first: balls at rest); empty: the defaults.
+  std::string json_path;
+  std::string preset;              ///< sim.preset for the run; empty: the configuration's.
+};
+
+/// `goalkeeper bench detection-model`: the detection-level camera against the rendered D435 + detector.
+int runBenchDetectionModel(const BenchDetectionModelOptions& options);
+
 struct BenchPlannerOptions {
   ConfigOptions config;
   int shots = 1000;

@@ -95,6 +95,25 @@ int main(int argc, char** argv) {
   bench_camera_cmd->add_option("--seed", bench_camera.seed, "random seed (default: the configuration's sim.seed)");
   bench_camera_cmd->add_option("--json", bench_camera.json_path, "also write the results as JSON to this file");
 
+  gk::app::BenchDetectionModelOptions bench_detmodel;
+  CLI::App* bench_detmodel_cmd = bench_cmd->add_subcommand(
+      "detection-model",
+      "the detection-level camera model against the rendered D435 + detector on the same scenes, by range and speed");
+  addConfigOptions(bench_detmodel_cmd, bench_detmodel.config);
+  bench_detmodel_cmd->add_option("--sequences", bench_detmodel.sequences, "sequences per (range, speed) cell")
+      ->capture_default_str();
+  bench_detmodel_cmd->add_option("--frames", bench_detmodel.frames, "consecutive frames per sequence")
+      ->capture_default_str();
+  bench_detmodel_cmd->add_option("--seed", bench_detmodel.seed, "random seed (default: the configuration's sim.seed)");
+  bench_detmodel_cmd->add_option("--range-edges", bench_detmodel.range_edges,
+                                 "m from the camera, bin edges (default 0.5 1 1.5 2 2.5)");
+  bench_detmodel_cmd->add_option("--speed-edges", bench_detmodel.speed_edges,
+                                 "m/s, bin edges; a bin 0-0 holds balls at rest (default 0 0 2 4 6)");
+  bench_detmodel_cmd->add_flag("--model-only", bench_detmodel.model_only, "only the detection-level model (fast)");
+  bench_detmodel_cmd->add_option("--json", bench_detmodel.json_path, "also write the results as JSON to this file");
+  bench_detmodel_cmd->add_option("--preset", bench_detmodel.preset, "the world: ideal, realistic or hard (sim.preset)")
+      ->check(CLI::IsMember({"ideal", "realistic", "hard"}));
+
   gk::app::BenchPlannerOptions bench_planner;
   CLI::App* bench_planner_cmd = bench_cmd->add_subcommand(
       "planner", "save rates of the seed, kalman and oracle planners on the same shots, and prediction error");
@@ -213,6 +232,7 @@ int main(int argc, char** argv) {
   if (show_cmd->parsed()) return configCommand(cfg, false);
   if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
   if (bench_camera_cmd->parsed()) return gk::app::runBenchCameraModel(bench_camera);
+  if (bench_detmodel_cmd->parsed()) return gk::app::runBenchDetectionModel(bench_detmodel);
   if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
   if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
   if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);

@@ -1,5 +1,5 @@
 gk_module(NAME sim SOURCES world.cpp camera_model.cpp shots.cpp sim_servo_bus.cpp match.cpp scoreboard.cpp
-          rgbd_camera.cpp timing.cpp model_error.cpp depth_stats.cpp
+          rgbd_camera.cpp timing.cpp model_error.cpp depth_stats.cpp detection_stats.cpp
           DEPS gk::common gk::vision gk::arm gk::planner gk::config gk::dynamixel PRIVATE_DEPS box2d::box2d fmt::fmt)
 gk_test(NAME sim_test SOURCES test/world_test.cpp test/camera_model_test.cpp test/shots_test.cpp
         test/match_test.cpp test/calibration_sim_test.cpp test/timing_test.cpp test/model_error_test.cpp
