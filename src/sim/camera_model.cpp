@@ -105,7 +105,8 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
   frame.t_exposure = t_exposure;
   const std::vector<BallState>& balls = *scene.balls;
   const double R = scene.ball_radius;
-  std::map<int, bool> in_view;  // by ball id: whether this frame missed it
+  std::map<int, bool> in_view;       // by ball id: whether this frame missed it
+  std::map<int, bool> blur_in_view;  // the same, for blur misses
   for (std::size_t i = 0; i < balls.size(); ++i) {
     if (!onFelt(balls[i].fate)) continue;
     const Vec3 c_W(balls[i].p.x(), balls[i].p.y(), R);
@@ -127,16 +128,49 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     const double rho = model_.miss_correlation;
     const auto last = missed_.find(balls[i].id);
     const double p_miss = last == missed_.end() ? m : last->second ? m + rho * (1.0 - m) : m * (1.0 - rho);
-    const bool missed = rng_.bernoulli(p_miss);
+    bool missed = rng_.bernoulli(p_miss);
     in_view.emplace(balls[i].id, missed);
+    // Exposure blur: a ball smeared over more pixels is missed more often (logistic in the
+    // blur's length in depth pixels), in bursts of its own chain. Off: no draw at all.
+    if (model_.blur_exposure > 0.0 && model_.miss_blur_half_px > 0.0) {
+      const double blur_px = balls[i].v.norm() * model_.blur_exposure * camera_.depth.fx / c_C.z();
+      const double mb = 1.0 / (1.0 + std::exp(-(blur_px - model_.miss_blur_half_px) / model_.miss_blur_width_px));
+      const double rb = model_.miss_blur_correlation;
+      const auto last_blur = blur_missed_.find(balls[i].id);
+      const double p_blur =
+          last_blur == blur_missed_.end() ? mb : last_blur->second ? mb + rb * (1.0 - mb) : mb * (1.0 - rb);
+      const bool blur_missed = rng_.bernoulli(p_blur);
+      blur_in_view.emplace(balls[i].id, blur_missed);
+      missed = missed || blur_missed;
+    }
     if (missed) continue;
     const Vec3 ray = c_C.normalized();
     const Vec3 across1 = ray.cross(Vec3::UnitY()).normalized();
     const Vec3 across2 = ray.cross(across1);
-    const double sigma_range = model_.depth_noise_scale * depthRms(camera_, c_C.z()) / std::sqrt(depth_pixels);
+    // Per-pixel depth RMS (Intel's, with the range-dependent subpixel where configured) over
+    // the pixels the ball's fit averages: N, or fewer where the noise is correlated.
+    double pixel_rms = depthRms(camera_, c_C.z());
+    if (model_.depth_subpixel_slope > 0.0)
+      pixel_rms *= 1.0 + model_.depth_subpixel_slope * std::max(0.0, c_C.z() - model_.depth_subpixel_knee) /
+                             camera_.subpixel;
+    const double l = model_.depth_noise_correlation_px;
+    const double n_eff = l > 0.0 ? 1.0 + depth_pixels / (4.0 * kPi * l * l) : depth_pixels;
+    const double sigma_range = model_.depth_noise_scale * pixel_rms / std::sqrt(n_eff);
     const double sigma_lateral = model_.lateral_noise_px * c_C.z() / camera_.color.fx;
-    const Vec3 noisy_C = c_C + ray * rng_.normal(0.0, sigma_range) + across1 * rng_.normal(0.0, sigma_lateral) +
-                         across2 * rng_.normal(0.0, sigma_lateral);
+    // The draws in the order GCC evaluated them when they were one expression (last axis
+    // first), so that the ideal preset's figures are unchanged.
+    double e2 = rng_.normal(0.0, sigma_lateral);
+    double e1 = rng_.normal(0.0, sigma_lateral);
+    const double n_range = rng_.normal();
+    const double e_range = sigma_range * n_range;
+    if (model_.lateral_depth_fraction > 0.0) {
+      const double s = model_.lateral_depth_fraction * depthRms(camera_, c_C.z()) * std::abs(n_range);
+      e1 += s * rng_.normal();
+      e2 += s * rng_.normal();
+    }
+    // The detector's fit fails where the depth noise moved it far: a miss, not a bad centre.
+    if (model_.range_reject > 0.0 && std::abs(e_range) > model_.range_reject) continue;
+    const Vec3 noisy_C = c_C + ray * e_range + across1 * e1 + across2 * e2;
     Detection d{balls[i].color, X_WC_ * noisy_C, visible};
     // The covariance the real detector would attach: its belief (vision.detector), not the
     // noise drawn here (the simulated truth, sim.camera_model), and at the centre it found,
@@ -149,6 +183,7 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     frame.balls.push_back(d);
   }
   missed_ = std::move(in_view);  // a ball out of view forgets its last frame
+  blur_missed_ = std::move(blur_in_view);
   return frame;
 }
 

@@ -58,7 +58,8 @@ private:
   Iso3 X_CW_true_;
   Iso3 X_color_W_true_;
   Rng rng_;
-  std::map<int, bool> missed_;  ///< By ball id: whether the last frame missed it (bursts of misses).
+  std::map<int, bool> missed_;       ///< By ball id: whether the last frame missed it (bursts of misses).
+  std::map<int, bool> blur_missed_;  ///< By ball id: whether blur made the last frame miss it.
 };
 
 } // namespace gk

@@ -130,6 +130,35 @@ struct CameraModelConfig {
   /// fit need them): with 25 the reach is about 2.9 m, between the rendered detector's
   /// last detection (2.5 m) and its first miss (3.1 m).
   double min_depth_pixels = 25.0;
+  /// The keys from here on default to off (the ideal camera above); the realistic and hard
+  /// presets set the values fitted to the rendered D435 + detector, in brackets
+  /// (`goalkeeper bench detection-model`, docs/physics.md).
+  /// Pixels of disparity RMS gained per metre of range beyond depth_subpixel_knee, on top of
+  /// camera.subpixel, in the range noise's per-pixel depth RMS: the rendered D435's
+  /// (sim.render.depth_subpixel_slope) [realistic: 0.049]. 0 = Intel's constant subpixel.
+  double depth_subpixel_slope = 0.0;
+  double depth_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here [0.5].
+  /// Pixels: the depth noise's correlation length (sim.render.depth_noise_correlation_px). The
+  /// N pixels on a ball then average to N_eff = 1 + N / (4 pi l^2) independent ones, not N
+  /// [realistic: 3.2]. 0 = independent pixels (N_eff = N).
+  double depth_noise_correlation_px = 0.0;
+  /// Metres: a centre whose range error drawn exceeds this is a miss (the sphere fit fails its
+  /// inlier test where the depth noise over the ball is large) [realistic: fitted]. 0 = off.
+  double range_reject = 0.0;
+  /// Lateral centre noise that scales with the depth noise: this times Intel's per-pixel depth
+  /// RMS (depthRms) times |the range error's standard normal draw|, per axis across the line of
+  /// sight (a frame whose depth noise over the ball is large moves the fit every way)
+  /// [realistic: fitted]. 0 = off.
+  double lateral_depth_fraction = 0.0;
+  /// Seconds of exposure over which a moving ball smears: blur = speed * this * depth fx / z
+  /// pixels [realistic: the depth exposure, sim.render.depth_exposure]. 0 = no blur misses.
+  double blur_exposure = 0.0;
+  /// Pixels of blur at which half the balls are missed (logistic in blur pixels) [realistic:
+  /// fitted]. 0 = off.
+  double miss_blur_half_px = 0.0;
+  double miss_blur_width_px = 3.0;  ///< Pixels, the logistic's scale [realistic: fitted].
+  /// Lag-1 correlation of blur misses (a chain of their own, like miss_correlation's) [fitted].
+  double miss_blur_correlation = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -140,6 +169,19 @@ struct CameraModelConfig {
     v.value("min_depth_pixels", min_depth_pixels, Range{0.0, 100000.0}, "depth pixels a ball must cover to be detected");
     v.value("lateral_noise_px", lateral_noise_px, Range{0.0, 100.0}, "pixels, centre noise across the image");
     v.value("occlusion_fraction", occlusion_fraction, Range{0.0, 1.0}, "hidden fraction above which a ball is not seen");
+    v.value("depth_subpixel_slope", depth_subpixel_slope, Range{0.0, 1.0},
+            "px of disparity RMS per m beyond depth_subpixel_knee in the range noise; 0 = camera.subpixel");
+    v.value("depth_subpixel_knee", depth_subpixel_knee, Range{0.0, 20.0}, "m, range up to which the subpixel is camera.subpixel");
+    v.value("depth_noise_correlation_px", depth_noise_correlation_px, Range{0.0, 20.0},
+            "px, depth noise correlation: a ball's N pixels average as 1 + N / (4 pi l^2); 0 = independent");
+    v.value("range_reject", range_reject, Range{0.0, 1.0}, "m, a centre with a larger range error is missed; 0 = off");
+    v.value("lateral_depth_fraction", lateral_depth_fraction, Range{0.0, 10.0},
+            "lateral noise = this * depth RMS * |range draw| per axis, on top of lateral_noise_px; 0 = off");
+    v.value("blur_exposure", blur_exposure, Range{0.0, 0.1}, "s, exposure for blur = speed * this * fx / z px; 0 = off");
+    v.value("miss_blur_half_px", miss_blur_half_px, Range{0.0, 1000.0},
+            "px of blur at which half the balls are missed (logistic); 0 = off");
+    v.value("miss_blur_width_px", miss_blur_width_px, Range{0.01, 1000.0}, "px, scale of the blur-miss logistic");
+    v.value("miss_blur_correlation", miss_blur_correlation, Range{0.0, 0.99}, "lag-1 correlation of blur misses");
   }
 };
 
