@@ -298,6 +298,15 @@ sim:
     min_depth_pixels: 25.0  # depth pixels a ball must cover to be detected
     lateral_noise_px: 0.5  # pixels, centre noise across the image
     occlusion_fraction: 0.5  # hidden fraction above which a ball is not seen
+    depth_subpixel_slope: 0.0  # px of disparity RMS per m beyond depth_subpixel_knee in the range noise; 0 = camera.subpixel
+    depth_subpixel_knee: 0.5  # m, range up to which the subpixel is camera.subpixel
+    depth_noise_correlation_px: 0.0  # px, depth noise correlation: a ball's N pixels average as 1 + N / (4 pi l^2); 0 = independent
+    range_reject: 0.0  # m, a centre with a larger range error is missed; 0 = off
+    lateral_depth_fraction: 0.0  # lateral noise = this * depth RMS * |range draw| per axis, on top of lateral_noise_px; 0 = off
+    blur_exposure: 0.0  # s, exposure for blur = speed * this * fx / z px; 0 = off
+    miss_blur_half_px: 0.0  # px of blur at which half the balls are missed (logistic); 0 = off
+    miss_blur_width_px: 3.0  # px, scale of the blur-miss logistic
+    miss_blur_correlation: 0.0  # lag-1 correlation of blur misses
 
   # rendered D435: scene colours, lighting and depth artefacts
   render:

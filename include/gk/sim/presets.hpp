@@ -28,10 +28,29 @@ inline constexpr std::string_view kMeasuredRenderer[] = {
     "sim.render.motion_samples=8",
 };
 
-/// `world`'s own settings, then the measured renderer's.
+// The detection-level camera fitted to that renderer run through the real detector
+// (`goalkeeper bench detection-model`, docs/physics.md), so that --sensor detections is as
+// hard as --sensor rgbd: in both worlds, as the renderer is.
+inline constexpr std::string_view kMeasuredDetections[] = {
+    "sim.camera_model.miss_probability=0.0",
+    "sim.camera_model.miss_correlation=0.0",
+    "sim.camera_model.depth_noise_scale=1.13",
+    "sim.camera_model.depth_subpixel_slope=0.049",
+    "sim.camera_model.depth_noise_correlation_px=3.2",
+    "sim.camera_model.range_reject=0.045",
+    "sim.camera_model.lateral_noise_px=0.0",
+    "sim.camera_model.lateral_depth_fraction=0.7",
+    "sim.camera_model.blur_exposure=0.00645",
+    "sim.camera_model.miss_blur_half_px=26",
+    "sim.camera_model.miss_blur_width_px=4",
+    "sim.camera_model.miss_blur_correlation=0.4",
+};
+
+/// `world`'s own settings, then the measured renderer's and the detection model fitted to it.
 inline std::vector<std::string_view> withMeasuredRenderer(std::span<const std::string_view> world) {
   std::vector<std::string_view> all(world.begin(), world.end());
   all.insert(all.end(), std::begin(kMeasuredRenderer), std::end(kMeasuredRenderer));
+  all.insert(all.end(), std::begin(kMeasuredDetections), std::end(kMeasuredDetections));
   return all;
 }
 
@@ -47,7 +66,6 @@ inline constexpr std::string_view kRealistic[] = {
     "sim.timing.drop_probability=0.005",
     "sim.timing.drop_burst_frames=2",
     "sim.timing.timestamp_jitter=0.0005",
-    "sim.camera_model.miss_correlation=0.5",
     "sim.model_error.servo_speed=0.1",
     "sim.model_error.servo_acceleration=0.1",
     "sim.model_error.supply_voltage=11.1",
@@ -63,7 +81,7 @@ inline constexpr std::string_view kRealistic[] = {
 };
 
 // The test a demanding user would set: 1-6 m/s from 0.8-2.5 m, 100 ms with jitter and
-// stalls, long bursts of misses and lost frames, the colour stream's timestamp offset,
+// stalls, long bursts of lost frames, the colour stream's timestamp offset,
 // +-20 % servos, a hidden and sliding release, two balls in a third of the shots.
 inline constexpr std::string_view kHard[] = {
     "sim.shots.speed_min=1.0",
@@ -79,8 +97,6 @@ inline constexpr std::string_view kHard[] = {
     "sim.timing.drop_burst_frames=3",
     "sim.timing.timestamp_bias=0.008",
     "sim.timing.timestamp_jitter=0.001",
-    "sim.camera_model.miss_probability=0.05",
-    "sim.camera_model.miss_correlation=0.7",
     "sim.model_error.servo_speed=0.2",
     "sim.model_error.servo_acceleration=0.2",
     "sim.model_error.supply_voltage=11.1",
