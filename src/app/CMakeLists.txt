@@ -58,6 +58,26 @@ if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(o
 ]] $<TARGET_FILE:goalkeeper> ${PROJECT_SOURCE_DIR}/../shared)
   set_tests_properties(bench_camera_model_smoke PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+  # `bench detection-model` scores both sensors on the same scenes and writes its JSON; bad
+  # bins and sequence lengths are refused by option name.
+  add_test(NAME bench_detection_model_smoke
+           COMMAND bash -c [[
+set -eu
+out=$(mktemp)
+err=$(mktemp)
+trap 'rm -f "$out" "$err"' EXIT
+"$0" bench detection-model --sequences 2 --frames 3 --json "$out" | grep -q "model against rendered"
+for key in rendered model bins recall range_rms_mm along_bias_mm across_rms_mm nis_ratio miss_lag1 pairs; do
+  grep -q "\"$key\"" "$out" || { echo "bench detection-model JSON lacks \"$key\""; exit 1; }
+done
+if command -v python3 >/dev/null; then python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$out"; fi
+"$0" bench detection-model --model-only --frames 1 2>"$err" && { echo "--frames 1 was accepted"; exit 1; }
+grep -q -- "--frames" "$err" || { echo "--frames 1: the error does not name the option"; exit 1; }
+"$0" bench detection-model --model-only --range-edges 2 1 2>"$err" && { echo "descending --range-edges accepted"; exit 1; }
+grep -q -- "--range-edges" "$err" || { echo "--range-edges: the error does not name the option"; exit 1; }
+]] $<TARGET_FILE:goalkeeper>)
+  set_tests_properties(bench_detection_model_smoke PROPERTIES TIMEOUT 120)
+
   # `bench planner` runs and writes the JSON the issue asks for; `eval-prediction` scores a
   # generated track and names a malformed one by file and line.
   add_test(NAME bench_planner_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/planner_cli_test.sh $<TARGET_FILE:goalkeeper>)

@@ -6,7 +6,7 @@ gk_test(NAME sim_test SOURCES test/world_test.cpp test/camera_model_test.cpp tes
         test/scoreboard_test.cpp DEPS gk::sim REALTIME "Match.RealTime*")
 # The rendered D435, apart from sim_test so that it builds on its own.
 gk_test(NAME rgbd_test SOURCES test/rgbd_camera_test.cpp test/rgbd_pipeline_test.cpp test/depth_stats_test.cpp
-        test/camera_realism_test.cpp DEPS gk::sim)
+        test/camera_realism_test.cpp test/detection_model_fit_test.cpp DEPS gk::sim)
 
 # Milliseconds per rendered frame (median of 200); not a test: timings do not belong in CI.
 add_executable(render_bench bench/render_bench.cpp)
