@@ -122,9 +122,10 @@ struct CameraModelConfig {
   /// Range noise of a centre = this * depthRms(z) / sqrt(N), N the depth pixels on the ball:
   /// a sphere fit averages its pixels. 1 would be independent pixels; 5 is what the real
   /// detector achieves on rendered D435 frames (`goalkeeper bench vision`: 0.4, 2.5, 10 and
-  /// 15 mm RMS at 0.75, 1.25, 1.75, 2.25 m; docs/physics.md).
+  /// 15 mm RMS at 0.75, 1.25, 1.75, 2.25 m; docs/physics.md) [realistic: 1.13, with the
+  /// range-dependent subpixel and correlated pixels below].
   double depth_noise_scale = 5.0;
-  double lateral_noise_px = 0.5;   ///< Pixels of centre noise across the image (colour focal length).
+  double lateral_noise_px = 0.5;   ///< Pixels of centre noise across the image (colour focal length) [realistic: 0].
   double occlusion_fraction = 0.5; ///< A ball more than this fraction hidden is not reported.
   /// Depth pixels a ball must cover to be detected (the detector's morphology and sphere
   /// fit need them): with 25 the reach is about 2.9 m, between the rendered detector's
@@ -143,21 +144,21 @@ struct CameraModelConfig {
   /// [realistic: 3.2]. 0 = independent pixels (N_eff = N).
   double depth_noise_correlation_px = 0.0;
   /// Metres: a centre whose range error drawn exceeds this is a miss (the sphere fit fails its
-  /// inlier test where the depth noise over the ball is large) [realistic: fitted]. 0 = off.
+  /// inlier test where the depth noise over the ball is large) [realistic: 0.045]. 0 = off.
   double range_reject = 0.0;
   /// Lateral centre noise that scales with the depth noise: this times Intel's per-pixel depth
   /// RMS (depthRms) times |the range error's standard normal draw|, per axis across the line of
   /// sight (a frame whose depth noise over the ball is large moves the fit every way)
-  /// [realistic: fitted]. 0 = off.
+  /// [realistic: 0.7]. 0 = off.
   double lateral_depth_fraction = 0.0;
   /// Seconds of exposure over which a moving ball smears: blur = speed * this * depth fx / z
-  /// pixels [realistic: the depth exposure, sim.render.depth_exposure]. 0 = no blur misses.
+  /// pixels [realistic: 0.00645, the depth exposure, sim.render.depth_exposure]. 0 = no blur misses.
   double blur_exposure = 0.0;
   /// Pixels of blur at which half the balls are missed (logistic in blur pixels) [realistic:
-  /// fitted]. 0 = off.
+  /// 26]. 0 = off.
   double miss_blur_half_px = 0.0;
-  double miss_blur_width_px = 3.0;  ///< Pixels, the logistic's scale [realistic: fitted].
-  /// Lag-1 correlation of blur misses (a chain of their own, like miss_correlation's) [fitted].
+  double miss_blur_width_px = 3.0;  ///< Pixels, the logistic's scale [realistic: 4].
+  /// Lag-1 correlation of blur misses (a chain of their own, like miss_correlation's) [realistic: 0.4].
   double miss_blur_correlation = 0.0;
 
   template <class V>
