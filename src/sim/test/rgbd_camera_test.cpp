@@ -11,20 +11,7 @@
 namespace gk {
 namespace {
 
-// Everything random switched off: the true scene, rounded to 1 mm and 1 DN.
-SimConfig quietSim() {
-  SimConfig s;
-  s.render.color_noise = 0.0;
-  s.render.depth_noise_scale = 0.0;
-  s.render.hole_probability = 0.0;
-  s.render.hole_cluster_rate = 0.0;
-  s.render.edge_invalid_probability = 0.0;
-  s.render.edge_flying_probability = 0.0;
-  s.render.stereo_occlusion = false;
-  s.render.disparity_step = 0.0;  // not random, but it moves depths off the true ones by up to half a step
-  return s;
-}
-
+using test::quietSim;
 using test::ballAt;
 using test::sceneOf;
 

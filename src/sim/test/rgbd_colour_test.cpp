@@ -17,23 +17,11 @@
 namespace gk {
 namespace {
 
+using test::quietSim;
 using test::ballAt;
 using test::sceneOf;
 using detail::bgrToHsv;
 using detail::Hsv;
-
-// Everything random switched off: the true scene, rounded to 1 mm and 1 DN.
-SimConfig quietSim() {
-  SimConfig s;
-  s.render.color_noise = 0.0;
-  s.render.depth_noise_scale = 0.0;
-  s.render.hole_probability = 0.0;
-  s.render.hole_cluster_rate = 0.0;
-  s.render.edge_invalid_probability = 0.0;
-  s.render.edge_flying_probability = 0.0;
-  s.render.stereo_occlusion = false;
-  return s;
-}
 
 RgbdFrame renderOnce(const CameraConfig& cam, const SimConfig& sim, const Scene& scene, std::uint64_t seed = 1) {
   D435Renderer r(cam, sim);

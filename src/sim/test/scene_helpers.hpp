@@ -23,6 +23,20 @@ inline Scene sceneOf(const std::vector<BallState>& balls, std::vector<GroundBox>
   return s;
 }
 
+// Everything random switched off: the true scene, rounded to 1 mm and 1 DN.
+inline SimConfig quietSim() {
+  SimConfig s;
+  s.render.color_noise = 0.0;
+  s.render.depth_noise_scale = 0.0;
+  s.render.hole_probability = 0.0;
+  s.render.hole_cluster_rate = 0.0;
+  s.render.edge_invalid_probability = 0.0;
+  s.render.edge_flying_probability = 0.0;
+  s.render.stereo_occlusion = false;
+  s.render.disparity_step = 0.0;  // not random, but it moves depths off the true ones by up to half a step
+  return s;
+}
+
 /// The simulator of the realistic preset (gk/sim/presets.hpp): the rendered D435 fitted to
 /// Intel's recording, with exposure blur and the rolling shutter.
 inline SimConfig realisticSim() { return loadConfigFromString("", "realisticSim", {"sim.preset=realistic"}).sim; }
