@@ -82,16 +82,18 @@ int runBenchDetectionModel(const BenchDetectionModelOptions& options) {
   if (!options.speed_edges.empty()) o.speed_edges = options.speed_edges;
   const auto ascending = [](const std::vector<double>& e, bool ties) {
     if (e.size() < 2) return false;
+    for (const double x : e)
+      if (!std::isfinite(x)) return false;
     for (std::size_t i = 0; i + 1 < e.size(); ++i)
       if (e[i + 1] < e[i] || (!ties && e[i + 1] == e[i])) return false;
     return e.front() >= 0.0;
   };
   if (!ascending(o.range_edges, false)) {
-    spdlog::error("--range-edges: need at least two ascending, non-negative edges (metres)");
+    spdlog::error("--range-edges: need at least two finite, ascending, non-negative edges (metres)");
     return kExitUsage;
   }
   if (!ascending(o.speed_edges, true)) {
-    spdlog::error("--speed-edges: need at least two non-decreasing, non-negative edges (m/s)");
+    spdlog::error("--speed-edges: need at least two finite, non-decreasing, non-negative edges (m/s)");
     return kExitUsage;
   }
   o.sequences_per_cell = options.sequences;

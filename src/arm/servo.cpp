@@ -85,6 +85,7 @@ void ServoMotion::setPlantError(const ServoPlantError& e) {
 void ServoMotion::reset(double q) {
   q_ = std::clamp(q, degToRad(joint_.min_deg), degToRad(joint_.max_deg));
   out_ = q_;  // at rest with the play centred: the first move in either direction takes up half of it
+  out_w_ = 0.0;
   w_ = 0.0;
   goal_ = q_;  // unquantised on purpose: "at rest" means no drive at all
   pending_.clear();
@@ -152,6 +153,7 @@ void ServoMotion::step(double t, double dt) {
     const double alpha = a_max * (u - w_ / w0);
     w_ += alpha * h;  // semi-implicit Euler: velocity first, then position with the new velocity
     q_ += w_ * h;
+    const double out_before = out_;
     // Mechanical stop / angle limit on the output shaft: the joint stops dead, no bounce,
     // with the motor at most half the play beyond it (so that the output can reach it).
     const double half = 0.5 * backlash_;
@@ -161,6 +163,7 @@ void ServoMotion::step(double t, double dt) {
     }
     dragOutput();
     out_ = std::clamp(out_, q_min, q_max);
+    out_w_ = (out_ - out_before) / h;
   }
 }
 

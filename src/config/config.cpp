@@ -809,6 +809,17 @@ void checkRelations(const Config& c) {
     }
   }
 
+  // The range-dependent subpixels are relative to the camera's own (a factor 1 + slope
+  // * beyond / subpixel): a camera with subpixel 0 has none to grow from.
+  for (const auto& [slope, key] : {std::pair{c.sim.render.depth_subpixel_slope, "sim.render.depth_subpixel_slope"},
+                                   std::pair{c.sim.camera_model.depth_subpixel_slope, "sim.camera_model.depth_subpixel_slope"}}) {
+    for (const auto& [path, cam] : cameras) {
+      if (slope > 0.0 && !(cam->subpixel > 0.0))
+        violated({key, path + ".subpixel"}, shortest(slope) + " grows the camera's subpixel with range, but " + path +
+                                                ".subpixel is 0; set it (Intel's 0.08) or the slope to 0");
+    }
+  }
+
   checkLess(c.planner.inner_radius, c.planner.outer_radius, "planner.inner_radius", "planner.outer_radius");
   const TrackerConfig& t = c.planner.tracker;
   checkLess(t.odds_remove, t.odds_max, "planner.tracker.odds_remove", "planner.tracker.odds_max");
@@ -990,7 +1001,10 @@ Config loadLayers(const std::optional<std::string>& yaml, const std::string& sou
   for (const std::string_view setting : presetSettings(preset)) {
     const std::string key(setting.substr(0, setting.find('=')));
     const auto it = locations.find(key);
-    if (it != locations.end() && it->second.rfind("sim.preset=", 0) != 0) config.preset_overridden.push_back(key);
+    // A preset may set a key twice (a later layer refines an earlier one): name it once.
+    if (it != locations.end() && it->second.rfind("sim.preset=", 0) != 0 &&
+        std::find(config.preset_overridden.begin(), config.preset_overridden.end(), key) == config.preset_overridden.end())
+      config.preset_overridden.push_back(key);
   }
   if (!relations) return config;
   try {

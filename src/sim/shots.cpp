@@ -134,7 +134,7 @@ Shot makeShot(const SimConfig& sim, const CameraConfig& camera, const VisionConf
     bool found = false;
     // Just beyond the sweep when the configured nearest distance is inside it (a long arm).
     const double r_min = std::max(sc.lying_distance_min, std::nextafter(keep_clear, std::numeric_limits<double>::infinity()));
-    for (int attempt = 0; attempt < 10000 && !found && r_min < sc.lying_distance_max; ++attempt) {
+    for (int attempt = 0; attempt < 10000 && !found && r_min <= sc.lying_distance_max; ++attempt) {
       const double r = lying_rng.uniform(r_min, sc.lying_distance_max);
       const double bearing = lying_rng.uniform(-0.5 * kPi, 0.5 * kPi);
       const Vec2 p = r * unitVector(bearing);

@@ -60,6 +60,9 @@ public:
 
   double position() const { return out_; }        ///< Radians, true joint (output shaft, link) angle.
   double velocity() const { return w_; }          ///< Radians per second, the motor side's.
+  /// Radians per second, the output shaft's (what the servo's sensor reports): the motor's
+  /// without backlash; with it, zero while the motor crosses the play.
+  double outputVelocity() const { return backlash_ > 0.0 ? out_w_ : w_; }
   double presentPosition() const;                 ///< Radians, as the servo reports it (quantised).
   double activeGoal() const { return goal_; }     ///< Radians, the goal the motor is driving to.
 
@@ -82,6 +85,7 @@ private:
   double backlash_ = 0.0;     ///< Radians, total play.
   double q_ = 0.0;            ///< Radians, the motor side (before the play).
   double out_ = 0.0;          ///< Radians, the output shaft: within backlash_ / 2 of q_.
+  double out_w_ = 0.0;        ///< Radians per second, the output's over the last sub-step.
   double w_ = 0.0;
   double goal_ = 0.0;
   std::deque<std::pair<double, double>> pending_; ///< (time it acts, goal radians).

@@ -319,7 +319,8 @@ struct RenderConfig {
   /// BGR of the throwers' hands and forearms (BoxSurface::Skin). Default: the arm's grey, as
   /// before there were skin boxes [realistic: the ColorChecker's light-skin patch, D].
   std::array<double, 3> skin_bgr{205.0, 208.0, 210.0};
-  /// BGR of the felt walls (walls: true). Default: the felt's.
+  /// BGR of the felt walls (walls: true). Default: the default felt_bgr (a configuration
+  /// that changes felt_bgr and wants walls of the same felt sets this too).
   std::array<double, 3> wall_bgr{33.0, 35.0, 36.0};
   /// Objects near a ball's hue standing on the felt, inside the detector's volume mask: boxes
   /// at the felt's far and side edges where the colour camera sees them, placed from sim.seed

@@ -395,6 +395,33 @@ TEST(ServoMotion, BacklashDelaysTheLinkAfterAReversal) {
   EXPECT_LT(lots, none + 0.05);  // 2 degrees at full acceleration from rest: a few tens of ms at most
 }
 
+// The output shaft's speed (what the sensor reports) is zero while the motor crosses the play
+// after a reversal, and the motor's own speed without play.
+TEST(ServoMotion, OutputVelocityStaysZeroInThePlay) {
+  const ArmConfig c;
+  ServoMotion m = motionFor(c.shoulder);
+  m.setPlantError({1.0, 1.0, degToRad(2.0)});
+  m.reset(0.0);
+  m.command(0.0, degToRad(20.0));
+  double t = 0.0;
+  for (; t < 2.0; t += 1e-4) m.step(t, 1e-4);
+  m.command(t, degToRad(-20.0));
+  bool motor_moved_alone = false;
+  for (int i = 0; i < 2000; ++i, t += 1e-4) {
+    const double before = m.position();
+    m.step(t, 1e-4);
+    if (m.position() == before && std::abs(m.velocity()) > 0.1) {
+      motor_moved_alone = true;
+      EXPECT_EQ(m.outputVelocity(), 0.0);
+    }
+  }
+  EXPECT_TRUE(motor_moved_alone);
+  ServoMotion plain = motionFor(c.shoulder);
+  plain.command(0.0, 1.0);
+  plain.step(0.0, 0.05);
+  EXPECT_EQ(plain.outputVelocity(), plain.velocity());
+}
+
 // Bad plant errors are refused with the joint named: a zero scale, a negative or NaN backlash.
 TEST(ServoMotion, RejectsInvalidPlantError) {
   const ArmConfig c;

@@ -693,6 +693,15 @@ TEST(Config, BadColoursAreRejected) {
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.balls_per_shot_min=3", "sim.shots.balls_per_shot_max=3"}));
 }
 
+// A range-dependent subpixel needs a camera subpixel to grow from: 0 would make NaN noise.
+TEST(Config, SubpixelSlopeNeedsACameraSubpixel) {
+  EXPECT_TRUE(failsWith("", {"camera.subpixel=0", "sim.camera_model.depth_subpixel_slope=0.05"},
+                        {"sim.camera_model.depth_subpixel_slope", "camera.subpixel"}));
+  EXPECT_TRUE(failsWith("", {"camera.subpixel=0", "sim.render.depth_subpixel_slope=0.05"},
+                        {"sim.render.depth_subpixel_slope", "camera.subpixel"}));
+  EXPECT_NO_THROW(loadConfig("", {"camera.subpixel=0"}));
+}
+
 // Lying balls are placed beyond the arm's sweep, so a range wholly inside it is refused
 // (a long arm with a near lying_distance_min is not); only when there are lying balls.
 TEST(Config, LyingBallsInsideArmSweepAreRejected) {
@@ -701,6 +710,8 @@ TEST(Config, LyingBallsInsideArmSweepAreRejected) {
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=0.2"}));
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=1", "arm.upper_length=0.3", "arm.fore_length=0.3"}));
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_distance_min=0.1", "sim.shots.lying_distance_max=0.25"}));
+  EXPECT_NO_THROW(loadConfig("", {"sim.shots.lying_balls_max=1", "sim.shots.lying_distance_min=1.5",
+                                  "sim.shots.lying_distance_max=1.5"}));
 }
 
 // validate() on its own checks a struct built in code, with key paths in the message.
@@ -860,6 +871,9 @@ TEST(ConfigPreset, OverriddenKeysAreListed) {
   const Config c = loadConfigFromString("camera:\n  latency: 0.05\n", "test", {"sim.preset=hard", "sim.shots.speed_max=3"});
   EXPECT_EQ(c.preset_overridden, (std::vector<std::string>{"sim.shots.speed_max", "camera.latency"}));
   EXPECT_TRUE(loadConfigFromString("camera:\n  latency: 0.05\n", "test").preset_overridden.empty());
+  // hard sets blur_exposure twice (its colour layer refines the measured one): named once.
+  const Config d = loadConfigFromString("", "test", {"sim.preset=hard", "sim.camera_model.blur_exposure=0.01"});
+  EXPECT_EQ(d.preset_overridden, (std::vector<std::string>{"sim.camera_model.blur_exposure"}));
 }
 
 } // namespace gk

@@ -172,10 +172,11 @@ double EmulatedServo::jointAngleOfTicks(std::int64_t ticks) const {
 void EmulatedServo::refresh(double t) {
   const bool v1 = protocol() == Protocol::V1;
   put(item("present_position"), presentTicks());
-  const double servo_speed = static_cast<double>(joint_.direction) * motion_.velocity();
+  // The sensor is on the output shaft: through gear play it reports the link's speed.
+  const double servo_speed = static_cast<double>(joint_.direction) * motion_.outputVelocity();
   put(item(v1 ? "present_speed" : "present_velocity"), static_cast<std::int32_t>(radPerSecToPresentSpeed(*model_, servo_speed)));
   const double res = model_->data().radPerTick();
-  const bool moving = std::abs(motion_.velocity()) > 0.5 * res || std::abs(motion_.activeGoal() - motion_.position()) > 0.5 * res;
+  const bool moving = std::abs(motion_.outputVelocity()) > 0.5 * res || std::abs(motion_.activeGoal() - motion_.position()) > 0.5 * res;
   put(item("moving"), moving ? 1 : 0);
   const ControlItem& temp = item("present_temperature");
   put(temp, hw_[1] ? get(item("temperature_limit")) + 1 : temp.initial);

@@ -196,6 +196,10 @@ TEST(Shots, LyingBallsClearALongArm) {
     ASSERT_EQ(s.lying.size(), 2u);
     for (const LyingBall& l : s.lying) EXPECT_GT(l.p.norm(), keep_clear);
   }
+  // A ring of one radius beyond the sweep is a place.
+  sim.shots.lying_distance_min = sim.shots.lying_distance_max = keep_clear + 0.5;
+  EXPECT_EQ(makeShot(sim, CameraConfig{}, VisionConfig{}, 4, 0, keep_clear).lying.size(), 2u);
+  sim.shots.lying_distance_min = 0.4;
   sim.shots.lying_distance_max = keep_clear - 0.01;
   try {
     (void)makeShot(sim, CameraConfig{}, VisionConfig{}, 4, 0, keep_clear);
