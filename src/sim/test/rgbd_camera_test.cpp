@@ -12,16 +12,9 @@ namespace gk {
 namespace {
 
 using test::quietSim;
+using test::renderOnce;
 using test::ballAt;
 using test::sceneOf;
-
-RgbdFrame renderOnce(const CameraConfig& cam, const SimConfig& sim, const Scene& scene, std::uint64_t seed = 1) {
-  D435Renderer r(cam, sim);
-  Rng rng(seed);
-  RgbdFrame f;
-  r.render(scene, 0.0, 0, rng, f);
-  return f;
-}
 
 // Analytic depth (metres along the optical axis) where the ray of depth pixel (u, v) meets
 // the ground, or NaN above the horizon; `hit` is the world point.

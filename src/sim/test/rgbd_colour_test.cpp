@@ -18,18 +18,11 @@ namespace gk {
 namespace {
 
 using test::quietSim;
+using test::renderOnce;
 using test::ballAt;
 using test::sceneOf;
 using detail::bgrToHsv;
 using detail::Hsv;
-
-RgbdFrame renderOnce(const CameraConfig& cam, const SimConfig& sim, const Scene& scene, std::uint64_t seed = 1) {
-  D435Renderer r(cam, sim);
-  Rng rng(seed);
-  RgbdFrame f;
-  r.render(scene, 0.0, 0, rng, f);
-  return f;
-}
 
 Vec3 unit(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]).normalized(); }
 

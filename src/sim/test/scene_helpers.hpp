@@ -5,6 +5,7 @@
 
 #include "gk/config/config.hpp"
 #include "gk/sim/camera_model.hpp"
+#include "gk/sim/rgbd_camera.hpp"
 
 namespace gk::test {
 
@@ -21,6 +22,15 @@ inline Scene sceneOf(const std::vector<BallState>& balls, std::vector<GroundBox>
   s.arm = std::move(arm);
   s.ball_radius = SimConfig{}.ball.radius;
   return s;
+}
+
+// One frame of `scene` rendered at t = 0, frame 0, from a fresh renderer and Rng(seed).
+inline RgbdFrame renderOnce(const CameraConfig& cam, const SimConfig& sim, const Scene& scene, std::uint64_t seed = 1) {
+  D435Renderer r(cam, sim);
+  Rng rng(seed);
+  RgbdFrame f;
+  r.render(scene, 0.0, 0, rng, f);
+  return f;
 }
 
 // Everything random switched off: the true scene, rounded to 1 mm and 1 DN.
