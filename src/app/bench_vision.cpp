@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/camera_model.hpp"
+#include "gk/sim/detection_stats.hpp"
 #include "gk/sim/rgbd_camera.hpp"
 #include "gk/vision/detector.hpp"
 #ifdef GK_HAVE_REFERENCE
@@ -33,7 +34,6 @@ constexpr double kMinRange = 0.5;        // Metres from the camera to a ball cen
 constexpr double kMaxRange = 2.5;
 constexpr double kNearRange = 2.0;       // Metres: recall is also given within this range.
 constexpr double kMatchRadii = 2.0;      // A detection within this many ball radii of a ball finds it.
-constexpr int kPlacementTries = 200;     // Draws for one ball to land in view.
 constexpr int kUnoccludedTries = 50;     // Draws of a frame's three balls to see all of them whole.
 constexpr std::array<double, 5> kBandEdges{0.5, 1.0, 1.5, 2.0, 2.5};  // Metres, centre-error bands.
 
@@ -153,29 +153,14 @@ DetectionFrame timed(int repeats, Timing& timing, F&& detect) {
 // Places three balls (one of each colour) 0.5-2.5 m from the camera, inside the volume
 // and the colour image with a ball's margin, redrawn until none hides another (if it can).
 std::vector<BallState> placeBalls(const Config& config, const DetectionCamera& viewer, Rng& rng) {
-  const CameraConfig& cam = config.camera;
   const double R = config.sim.ball.radius;
-  const Iso3 X_WC = cam.X_WC();
-  const Iso3 X_color_W = cam.X_W_color().inverse();
-  const Vec3 o = X_WC.translation();
-  const double half_fov = 0.5 * cam.color.hfov();
-  const double height = o.z() - R;  // Metres, the camera above a ball centre.
+  const double height = config.camera.X_WC().translation().z() - R;  // Metres, the camera above a ball centre.
   const auto draw = [&](BallColor color) {
     BallState b;
     b.color = color;
-    for (int k = 0; k < kPlacementTries; ++k) {
-      const double range = rng.uniform(std::max(kMinRange, std::abs(height) + 1e-3), kMaxRange);
-      const double bearing = degToRad(cam.yaw_deg) + rng.uniform(-half_fov, half_fov);
-      const double ground = std::sqrt(range * range - height * height);
-      b.p = o.head<2>() + ground * unitVector(bearing);
-      const Vec3 c_W(b.p.x(), b.p.y(), R);
-      const Vec3 c_color = X_color_W * c_W;
-      const double margin = cam.color.fx * R / c_color.z() + 2.0;  // Pixels: the ball's image radius.
-      const Vec2 uv = cam.color.project(c_color);
-      const bool in_image = c_color.z() > 0.0 && uv.x() >= margin && uv.x() < cam.color.width - margin &&
-                            uv.y() >= margin && uv.y() < cam.color.height - margin;
-      if (in_image && config.vision.volume.contains(c_W)) break;
-    }
+    b.p = placeInColourView(config, rng, [height](Rng& r) {
+      return r.uniform(std::max(kMinRange, std::abs(height) + 1e-3), kMaxRange);
+    });
     return b;
   };
   std::vector<BallState> balls;

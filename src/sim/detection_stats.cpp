@@ -30,29 +30,10 @@ struct Placed {
 // A ball whose centre is `range` from the camera at a bearing inside the colour image
 // (with a ball's margin) and in the volume, rolling at `speed` towards the goal.
 BallState place(const Config& config, BallColor color, double range, double speed, Rng& rng, double spread) {
-  const CameraConfig& cam = config.camera;
-  const double R = config.sim.ball.radius;
-  const Iso3 X_WC = cam.X_WC();
-  const Iso3 X_color_W = cam.X_W_color().inverse();
-  const Vec3 o = X_WC.translation();
-  const double half_fov = 0.5 * cam.color.hfov();
-  const double height = o.z() - R;
   BallState b;
   b.color = color;
   b.fate = BallFate::Rolling;
-  for (int k = 0; k < kPlacementTries; ++k) {
-    const double r = std::max(range, std::abs(height) + 1e-3);
-    const double bearing = degToRad(cam.yaw_deg) + rng.uniform(-half_fov, half_fov);
-    const double ground = std::sqrt(r * r - height * height);
-    b.p = o.head<2>() + ground * unitVector(bearing);
-    const Vec3 c_W(b.p.x(), b.p.y(), R);
-    const Vec3 c_color = X_color_W * c_W;
-    const double margin = cam.color.fx * R / c_color.z() + 2.0;
-    const Vec2 uv = cam.color.project(c_color);
-    const bool in_image = c_color.z() > 0.0 && uv.x() >= margin && uv.x() < cam.color.width - margin &&
-                          uv.y() >= margin && uv.y() < cam.color.height - margin;
-    if (in_image && config.vision.volume.contains(c_W)) break;
-  }
+  b.p = placeInColourView(config, rng, [range](Rng&) { return range; });
   const double heading = kPi + rng.uniform(-spread, spread);
   b.v = speed * unitVector(heading);
   b.v_spin = b.v;
@@ -60,6 +41,31 @@ BallState place(const Config& config, BallColor color, double range, double spee
 }
 
 } // namespace
+
+Vec2 placeInColourView(const Config& config, Rng& rng, const std::function<double(Rng&)>& range) {
+  const CameraConfig& cam = config.camera;
+  const double R = config.sim.ball.radius;
+  const Iso3 X_WC = cam.X_WC();
+  const Iso3 X_color_W = cam.X_W_color().inverse();
+  const Vec3 o = X_WC.translation();
+  const double half_fov = 0.5 * cam.color.hfov();
+  const double height = o.z() - R;  // Metres, the camera above a ball centre.
+  Vec2 p = o.head<2>();
+  for (int k = 0; k < kPlacementTries; ++k) {
+    const double r = std::max(range(rng), std::abs(height) + 1e-3);
+    const double bearing = degToRad(cam.yaw_deg) + rng.uniform(-half_fov, half_fov);
+    const double ground = std::sqrt(r * r - height * height);
+    p = o.head<2>() + ground * unitVector(bearing);
+    const Vec3 c_W(p.x(), p.y(), R);
+    const Vec3 c_color = X_color_W * c_W;
+    const double margin = cam.color.fx * R / c_color.z() + 2.0;  // Pixels: the ball's image radius.
+    const Vec2 uv = cam.color.project(c_color);
+    const bool in_image = c_color.z() > 0.0 && uv.x() >= margin && uv.x() < cam.color.width - margin &&
+                          uv.y() >= margin && uv.y() < cam.color.height - margin;
+    if (in_image && config.vision.volume.contains(c_W)) break;
+  }
+  return p;
+}
 
 double DetectionBin::rmsRange() const { return rms(sum_sq_range, found); }
 double DetectionBin::rmsAlong() const { return rms(sum_sq_along, found); }

@@ -6,6 +6,7 @@
 /// the rendered D435 with the real detector (RgbdCamera) and the detection-level model
 /// (DetectionCamera) are compared on the same truth (`goalkeeper bench detection-model`).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,11 @@ struct DetectionStats {
 /// truth is in the configured camera's frame. Deterministic given options.seed and the
 /// camera's own seed.
 DetectionStats measureDetections(const Config& config, SimCamera& camera, const DetectionStatsOptions& options);
+
+/// Metres, frame W: a ball centre on the felt at a bearing inside the colour image (with a
+/// ball's margin) and in the volume mask, `range(rng)` metres from the camera (clamped to
+/// the camera's height), redrawn up to 200 times; the last draw if none fits. For benches
+/// that need balls the camera can see.
+Vec2 placeInColourView(const Config& config, Rng& rng, const std::function<double(Rng&)>& range);
 
 } // namespace gk
