@@ -149,6 +149,11 @@ planner:
     gate_chi2: 13.8  # squared Mahalanobis gate of a detection (2 dof)
     noise_adapt_rate: 0.1  # rate the per-ball detection noise scale follows the innovations (0: off)
     max_noise_scale: 16.0  # upper bound of the detection noise scale
+    min_noise_scale: 0.01  # lower bound of the detection noise scale
+    manoeuvre_accel_noise: 2.5  # m^2/s^3, acceleration noise of the manoeuvring model (0: rolling model alone)
+    manoeuvre_decel_noise: 0.01  # m^2/s^5, deceleration random walk of the manoeuvring model
+    surface_adapt_rate: 0.1  # rate each well-observed ball moves the deceleration prior of the next (0: off)
+    model_switch_time: 0.5  # s, mean time between switches of the motion model
     timestamps: exposure  # exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)
     camera_latency: 0.04  # s, mid-exposure to arrival, for timestamps: arrival
 

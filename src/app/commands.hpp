@@ -93,7 +93,9 @@ int runBenchPlanner(const BenchPlannerOptions& options);
 
 struct EvalPredictionOptions {
   ConfigOptions config;
-  std::string track_path;          ///< CSV: t, x, y[, z] in seconds and metres, frame W.
+  /// CSVs: t, x, y[, z] in seconds and metres, frame W. Several are one session in the
+  /// order given: the filter keeps what it learnt of the surface from one to the next.
+  std::vector<std::string> track_paths;
   std::vector<double> horizons{0.1, 0.2, 0.3, 0.5}; ///< Seconds ahead.
   std::string json_path;
 };

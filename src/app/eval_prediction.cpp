@@ -109,9 +109,7 @@ std::optional<Vec2> seedPredict(const Tracker& tracker, double t) {
 }
 
 std::optional<Vec2> kalmanPredict(const KalmanTracker& tracker, double t) {
-  const FilteredBall* best = nullptr;
-  for (const FilteredBall& b : tracker.balls())
-    if (tracker.confirmed(b) && (!best || b.hits > best->hits)) best = &b;
+  const FilteredBall* best = tracker.mostEvident();
   if (!best) return std::nullopt;
   return best->filter->ball().position(t);
 }
@@ -135,44 +133,54 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
       return kExitUsage;
     }
   }
-  std::vector<TrackRow> rows;
-  try {
-    rows = readTrack(options.track_path, config.planner.intercept.ball_radius);
-  } catch (const std::exception& e) {
-    spdlog::error("--track {}", e.what());
-    return kExitUsage;
-  }
   Tracker seed(config.planner.tracker);
   KalmanTracker kalman(config.planner.tracker, config.planner.filter);
   const std::size_t nh = options.horizons.size();
   std::vector<std::vector<double>> err_seed(nh);
   std::vector<std::vector<double>> err_kalman(nh);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    DetectionFrame frame;
-    frame.camera = "track";
-    frame.frame_number = static_cast<std::int64_t>(i);
-    frame.t_exposure = rows[i].t;
-    Detection d;
-    d.p_W = rows[i].p;
-    frame.balls.push_back(d);
-    seed.update(frame);
-    // The frame "arrives" its latency after exposure, so arrival timestamps see it as hardware would.
-    kalman.update(frame, rows[i].t + (config.planner.filter.timestamps == TimestampSource::Arrival
-                                          ? config.planner.filter.camera_latency
-                                          : 0.0));
-    for (std::size_t h = 0; h < nh; ++h) {
-      const double t = rows[i].t + options.horizons[h];
-      const std::optional<Vec2> truth = recordedAt(rows, t);
-      const std::optional<Vec2> ps = seedPredict(seed, t);
-      const std::optional<Vec2> pk = kalmanPredict(kalman, t);
-      // Scored only where both predict, so they are compared on the same moments.
-      if (!truth || !ps || !pk) continue;
-      err_seed[h].push_back((*ps - *truth).norm());
-      err_kalman[h].push_back((*pk - *truth).norm());
+  std::size_t samples = 0;
+  double seconds = 0.0;
+  for (const std::string& path : options.track_paths) {
+    std::vector<TrackRow> rows;
+    try {
+      rows = readTrack(path, config.planner.intercept.ball_radius);
+    } catch (const std::exception& e) {
+      spdlog::error("--track {}", e.what());
+      return kExitUsage;
+    }
+    samples += rows.size();
+    seconds += rows.back().t - rows.front().t;
+    // Each track is its own clock: the balls are forgotten, the surface learnt is kept.
+    seed.reset();
+    kalman.reset();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      DetectionFrame frame;
+      frame.camera = "track";
+      frame.frame_number = static_cast<std::int64_t>(i);
+      frame.t_exposure = rows[i].t;
+      Detection d;
+      d.p_W = rows[i].p;
+      frame.balls.push_back(d);
+      seed.update(frame);
+      // The frame "arrives" its latency after exposure, so arrival timestamps see it as hardware would.
+      kalman.update(frame, rows[i].t + (config.planner.filter.timestamps == TimestampSource::Arrival
+                                            ? config.planner.filter.camera_latency
+                                            : 0.0));
+      for (std::size_t h = 0; h < nh; ++h) {
+        const double t = rows[i].t + options.horizons[h];
+        const std::optional<Vec2> truth = recordedAt(rows, t);
+        const std::optional<Vec2> ps = seedPredict(seed, t);
+        const std::optional<Vec2> pk = kalmanPredict(kalman, t);
+        // Scored only where both predict, so they are compared on the same moments.
+        if (!truth || !ps || !pk) continue;
+        err_seed[h].push_back((*ps - *truth).norm());
+        err_kalman[h].push_back((*pk - *truth).norm());
+      }
     }
   }
-  std::string out = fmt::format("{}: {} samples over {:.2f} s\n", options.track_path, rows.size(),
-                                rows.back().t - rows.front().t);
+  const std::string name = options.track_paths.size() == 1 ? options.track_paths.front()
+                                                            : fmt::format("{} tracks", options.track_paths.size());
+  std::string out = fmt::format("{}: {} samples over {:.2f} s\n", name, samples, seconds);
   out += "horizon   scored   seed rms, mm   kalman rms, mm   kalman/seed\n";
   for (std::size_t h = 0; h < nh; ++h) {
     const double s = 1000.0 * rms(err_seed[h]);
@@ -180,18 +188,23 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
     out += fmt::format("{:>5.0f} ms  {:>7}   {:>12.1f}   {:>14.1f}   {:>11}\n", 1000.0 * options.horizons[h],
                        err_seed[h].size(), s, k, s > 0.0 ? fmt::format("{:.2f}", k / s) : "-");
   }
+  out += fmt::format("kalman: surface deceleration {:.3f} m/s^2, learnt from {} balls (prior {:.3f})\n",
+                     kalman.surfaceDecel(), kalman.surfaceSamples(), config.planner.filter.decel_prior);
   std::fputs(out.c_str(), stdout);
   const bool scored = std::any_of(err_seed.begin(), err_seed.end(), [](const auto& e) { return !e.empty(); });
   if (!scored) {
     spdlog::error("{}: no moment where both predictors had a prediction and the track went on for the horizon "
                   "(a ball at rest gives the report's line nothing to fit; a track shorter than the horizons "
                   "leaves nothing to compare)",
-                  options.track_path);
+                  name);
     return kExitFailure;
   }
   if (!options.json_path.empty()) {
-    std::string j = fmt::format("{{\n  \"track\": \"{}\",\n  \"samples\": {},\n  \"horizons\": [", options.track_path,
-                                rows.size());
+    std::string tracks;
+    for (const std::string& path : options.track_paths) tracks += fmt::format("{}\"{}\"", tracks.empty() ? "" : ", ", path);
+    std::string j = fmt::format("{{\n  \"track\": \"{}\",\n  \"tracks\": [{}],\n  \"samples\": {},\n  "
+                                "\"surface_decel\": {:.4f},\n  \"horizons\": [",
+                                name, tracks, samples, kalman.surfaceDecel());
     for (std::size_t h = 0; h < nh; ++h) {
       j += fmt::format(R"({}{{"horizon_s": {:.4f}, "scored": {}, "seed_rms_mm": {:.3f}, "kalman_rms_mm": {:.3f}}})",
                        h ? ", " : "", options.horizons[h], err_seed[h].size(), 1000.0 * rms(err_seed[h]),

@@ -130,7 +130,11 @@ int main(int argc, char** argv) {
   CLI::App* eval_cmd = app.add_subcommand(
       "eval-prediction", "replay a recorded ball track through each predictor and print its error at several horizons");
   addConfigOptions(eval_cmd, eval.config);
-  eval_cmd->add_option("--track", eval.track_path, "CSV with columns t, x, y and optionally z (s, m, world frame)")
+  eval_cmd
+      ->add_option("--track", eval.track_paths,
+                   "CSV with columns t, x, y and optionally z (s, m, world frame); several (repeat or list them) are "
+                   "played in order as one session, the filter learning the surface from one to the next, and "
+                   "scored together")
       ->required();
   eval_cmd->add_option("--horizons", eval.horizons, "seconds ahead to score (repeatable)")->capture_default_str();
   eval_cmd->add_option("--json", eval.json_path, "also write the results as JSON to this file");

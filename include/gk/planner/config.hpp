@@ -42,12 +42,36 @@ struct FilterConfig {
   /// Squared Mahalanobis distance (2 dof) within which a detection may update a ball:
   /// 13.8 keeps 99.9 % of true detections.
   double gate_chi2 = 13.8;
-  /// Per ball, the detections' covariance is scaled by a factor learnt from the innovations:
-  /// each update moves it by this fraction of (NIS / 2 - 1), so a camera noisier than its
-  /// model (another felt, light, a worn D435) widens the gate instead of splitting tracks.
-  /// 0 trusts the covariance as given.
+  /// Per ball, the detections' covariance is scaled by a factor learnt from the detections
+  /// themselves: each one's distance from the chord of its neighbours (a second difference,
+  /// blind to the motion model) moves it by this fraction of (its chi-square / 2 - 1), both
+  /// ways. A camera noisier than its model (another felt, light, a worn D435) widens the
+  /// gate instead of splitting tracks; a better one is trusted more. 0 trusts the
+  /// covariance as given.
   double noise_adapt_rate = 0.1;
   double max_noise_scale = 16.0;  ///< Upper bound of that factor (4x the standard deviation).
+  /// Lower bound of that factor: 0.01 lets the 10 mm fallback learn down to 1 mm, the
+  /// noise of a good overhead tracker (air hockey, carom); the 0.1 mm floor stays below it.
+  double min_noise_scale = 0.01;
+  /// m^2/s^3: white acceleration noise of the second, manoeuvring motion model (an
+  /// interacting multiple model with the rolling one): a ball hit, bounced, spun or still
+  /// sliding changes its velocity by about 0.5 m/s within 0.1 s, q = 0.5^2 / 0.1. 0 runs
+  /// the rolling model alone.
+  double manoeuvre_accel_noise = 2.5;
+  /// m^2/s^5: the manoeuvring model's deceleration random walk. As the rolling model's:
+  /// a hit changes the velocity, not the surface, and the mixing of the two models would
+  /// pour a wider walk into the rolling model's deceleration at every frame, so that it
+  /// never learnt the surface (measured: a 0.17 m/s^2 posterior after 1.5 s with 10).
+  double manoeuvre_decel_noise = 0.01;
+  /// The balls' decelerations, each as its detections alone measured it, set the prior of
+  /// the balls after them (a precision-weighted mean in which the configured prior counts
+  /// as one ball and each ball's weight fades by this fraction per ball after it): the
+  /// filter learns the surface it plays on, felt, carpet, a smooth table, over a match.
+  /// 0 keeps decel_prior.
+  double surface_adapt_rate = 0.1;
+  /// Seconds: mean time the ball stays in one motion model before switching to the other
+  /// (the Markov chain of the multiple model); a throw or a hit lasts a few tenths.
+  double model_switch_time = 0.5;
   TimestampSource timestamps = TimestampSource::Exposure;
   /// Seconds from mid-exposure to the planner, used with timestamps: arrival (CameraConfig::latency).
   double camera_latency = 0.040;
@@ -63,6 +87,15 @@ struct FilterConfig {
     v.value("noise_adapt_rate", noise_adapt_rate, Range{0.0, 1.0},
             "rate the per-ball detection noise scale follows the innovations (0: off)");
     v.value("max_noise_scale", max_noise_scale, Range{1.0, 10000.0}, "upper bound of the detection noise scale");
+    v.value("min_noise_scale", min_noise_scale, Range{1e-6, 1.0}, "lower bound of the detection noise scale");
+    v.value("manoeuvre_accel_noise", manoeuvre_accel_noise, Range{0.0, 1000.0},
+            "m^2/s^3, acceleration noise of the manoeuvring model (0: rolling model alone)");
+    v.value("manoeuvre_decel_noise", manoeuvre_decel_noise, Range{0.0, 1000.0},
+            "m^2/s^5, deceleration random walk of the manoeuvring model");
+    v.value("surface_adapt_rate", surface_adapt_rate, Range{0.0, 1.0},
+            "rate each well-observed ball moves the deceleration prior of the next (0: off)");
+    v.value("model_switch_time", model_switch_time, Range{0.001, 100.0},
+            "s, mean time between switches of the motion model");
     v.choice("timestamps", timestamps, std::span{kTimestampSourceChoices},
              "exposure (frame's mid-exposure time) or arrival (arrival minus camera_latency)");
     v.value("camera_latency", camera_latency, Range{0.0, 1.0}, "s, mid-exposure to arrival, for timestamps: arrival");

@@ -42,6 +42,13 @@ Cov processNoise(const FilterConfig& c, double dt) {
 }
 
 /// Range-dependent measurement noise like the D435's: 1 mm plus 3 mm per metre from a camera at (-0.3, 0).
+/// The rolling model alone: the tests of its consistency (NEES, rest, late frames).
+FilterConfig rollingOnly() {
+  FilterConfig c;
+  c.manoeuvre_accel_noise = 0.0;
+  return c;
+}
+
 Mat2 noiseAt(const Vec2& p) {
   const double sigma = 0.001 + 0.003 * (p - Vec2(-0.3, 0.0)).norm();
   return Mat2::Identity() * sigma * sigma;
@@ -79,7 +86,7 @@ TEST(BallFilter, JacobianMatchesFiniteDifferences) {
 // measurement noise, deceleration from its prior), the normalised estimation error squared
 // averages to the state dimension, 5, within its 95 % band at nearly every step.
 TEST(BallFilter, NeesWithinBounds) {
-  const FilterConfig cfg;
+  const FilterConfig cfg = rollingOnly();
   constexpr int kRuns = 300;
   constexpr int kSteps = 45;
   std::vector<double> nees_sum(kSteps, 0.0);
@@ -153,7 +160,7 @@ TEST(BallFilter, ConvergesFromABadStart) {
 }
 
 // The deceleration is learnt online: a ball rolling 1.5 s from a prior of 0.35 m/s^2
-// ends within 0.05 m/s^2 of its true 0.25, and its uncertainty has shrunk.
+// ends, in the rolling model, within 0.05 m/s^2 of its true 0.25, its uncertainty shrunk.
 TEST(BallFilter, EstimatesTheDeceleration) {
   const FilterConfig cfg;
   const RollingBall truth{0.0, Vec2(2.4, 0.0), Vec2(-1.8, 0.0), 0.25};
@@ -170,13 +177,51 @@ TEST(BallFilter, EstimatesTheDeceleration) {
     const Vec2 p = z(k * kDt);
     f.update(p, noiseAt(p));
   }
-  EXPECT_NEAR(f.decel(), 0.25, 0.05);
-  EXPECT_LT(std::sqrt(f.covariance()(4, 4)), 0.5 * cfg.decel_prior_sigma);
+  EXPECT_NEAR(f.rollingDecel(), 0.25, 0.05);
+  // Shrunk from the prior; less than the rolling model alone would (0.5x), for the mixing
+  // with the manoeuvring model keeps some of its doubt in the rolling model's estimate.
+  EXPECT_LT(std::sqrt(f.rollingDecelVariance()), 0.8 * cfg.decel_prior_sigma);
+  EXPECT_LT(f.manoeuvreProbability(), 0.2) << "a steady roll is the rolling model's";
+}
+
+// A hit (the velocity turned 60 degrees and slowed to 1.2 m/s, inside the gate) is taken
+// up by the manoeuvring model: its probability rises, and five frames on the two-model
+// estimate is nearer the new path than the rolling model's alone.
+TEST(BallFilter, ManoeuvreModelTakesUpAHit) {
+  const FilterConfig both;
+  const FilterConfig one = rollingOnly();
+  const RollingBall before{0.0, Vec2(2.0, 0.0), Vec2(-2.0, 0.0), 0.3};
+  const double t_hit = 0.5;
+  const RollingBall after{t_hit, before.position(t_hit), Vec2(-0.6, 1.04), 0.3};
+  const auto truth = [&](double t) { return t < t_hit ? before.position(t) : after.position(t); };
+  Rng rng(17);
+  const Mat2 R = Mat2::Identity() * 1e-6;  // 1 mm
+  std::vector<Vec2> z;
+  for (int k = 0; k <= 36; ++k) z.push_back(truth(k * kDt) + gaussian<2>(rng, R));
+  BallFilter a = BallFilter::fromTwo(both, 0.0, z[0], R, kDt, z[1], R);
+  BallFilter b = BallFilter::fromTwo(one, 0.0, z[0], R, kDt, z[1], R);
+  double mu_before = 1.0;
+  double mu_max_after = 0.0;
+  for (int k = 2; k <= 35; ++k) {
+    const double t = k * kDt;
+    a.predict(t);
+    b.predict(t);
+    a.update(z[static_cast<std::size_t>(k)], R);
+    b.update(z[static_cast<std::size_t>(k)], R);
+    if (t < t_hit && t > 0.3) mu_before = std::min(mu_before, a.manoeuvreProbability());
+    if (t > t_hit) mu_max_after = std::max(mu_max_after, a.manoeuvreProbability());
+  }
+  EXPECT_LT(mu_before, 0.2);
+  EXPECT_GT(mu_max_after, 0.5);
+  const double t_end = 35 * kDt;
+  const double err_both = (a.ball().position(t_end + 0.1) - after.position(t_end + 0.1)).norm();
+  const double err_one = (b.ball().position(t_end + 0.1) - after.position(t_end + 0.1)).norm();
+  EXPECT_LT(err_both, 0.5 * err_one) << err_both << " m vs " << err_one << " m, 100 ms ahead";
 }
 
 // A ball at rest stays at rest: its speed estimate stays near zero, and it never moves away.
 TEST(BallFilter, BallAtRest) {
-  const FilterConfig cfg;
+  const FilterConfig cfg = rollingOnly();
   const Vec2 p(1.0, 0.1);
   Rng rng(3);
   const auto z = [&] { return Vec2(p + gaussian<2>(rng, noiseAt(p))); };
@@ -198,7 +243,7 @@ TEST(BallFilter, BallAtRest) {
 // the late frame out: over 200 noisy tracks the late-frame estimate stays within a fifth of
 // the in-order one's error of it while dropping the frame is off by much more.
 TEST(BallFilter, OutOfOrderMeasurement) {
-  const FilterConfig cfg;
+  const FilterConfig cfg = rollingOnly();
   Rng rng(17);
   double late_vs_ordered = 0.0;
   double dropped_vs_ordered = 0.0;

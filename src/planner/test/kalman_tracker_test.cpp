@@ -199,5 +199,62 @@ TEST(KalmanTracker, ArrivalTimestamps) {
   EXPECT_DOUBLE_EQ(tracker.balls()[0].t_last, 0.96);
 }
 
+// A camera ten times better than the 10 mm assumed for a detection without a covariance
+// (a recorded track, another tracker): the noise scale learns down towards (1 mm / 10 mm)^2.
+TEST(KalmanTracker, LearnsABetterCamera) {
+  const RollingBall truth{0.0, Vec2(2.0, 0.3), Vec2(-2.5, -0.2), 0.35};
+  KalmanTracker tracker(TrackerConfig{}, FilterConfig{});
+  Rng rng(31);
+  for (int k = 0; k < 60; ++k) {
+    Detection d;
+    d.color = BallColor::Blue;
+    const Vec2 p = truth.position(k * kDt);
+    d.p_W = Vec3(p.x() + rng.normal(0.0, 0.001), p.y() + rng.normal(0.0, 0.001), 0.021);
+    d.cov_W = Mat3::Constant(std::nan(""));  // no covariance: the 10 mm fallback
+    tracker.update(frame(k * kDt, {d}), k * kDt);
+  }
+  const FilteredBall* b = byId(tracker, 1);
+  ASSERT_NE(b, nullptr);
+  EXPECT_LT(b->noise_scale, 0.05);
+  EXPECT_GT(b->noise_scale, 0.003);
+}
+
+// Balls rolling on a smooth table (0.08 m/s^2) teach the surface: the prior of the balls
+// after them moves from the felt's 0.35 to near 0.08, and a reset keeps it.
+TEST(KalmanTracker, LearnsTheSurface) {
+  KalmanTracker tracker(TrackerConfig{}, FilterConfig{});
+  Rng rng(8);
+  for (int ball = 0; ball < 12; ++ball) {
+    const RollingBall truth{0.0, Vec2(2.0, rng.uniform(-0.3, 0.3)), Vec2(-rng.uniform(1.0, 2.5), 0.0), 0.08};
+    for (int k = 0; k < 60; ++k)
+      tracker.update(frame(k * kDt, {det(BallColor::Orange, truth.position(k * kDt), &rng)}), k * kDt);
+    tracker.reset();
+  }
+  EXPECT_GT(tracker.surfaceSamples(), 6);
+  EXPECT_NEAR(tracker.surfaceDecel(), 0.08, 0.06);
+  FilterConfig off;
+  off.surface_adapt_rate = 0.0;
+  KalmanTracker fixed(TrackerConfig{}, off);
+  for (int k = 0; k < 60; ++k)
+    fixed.update(frame(k * kDt, {det(BallColor::Orange, Vec2(2.0 - 2.0 * k * kDt, 0.0), &rng)}), k * kDt);
+  fixed.reset();
+  EXPECT_DOUBLE_EQ(fixed.surfaceDecel(), off.decel_prior) << "0 keeps the configured prior";
+}
+
+// The ball the evidence supports is the one seen last, not the one seen most: a long
+// track that has lost its ball gives way to a young one that is seen now.
+TEST(KalmanTracker, MostEvidentIsTheLatestSeen) {
+  KalmanTracker tracker(TrackerConfig{}, FilterConfig{});
+  for (int k = 0; k < 30; ++k)
+    tracker.update(frame(k * kDt, {det(BallColor::Green, Vec2(2.0 - 1.5 * k * kDt, 0.0))}), k * kDt);
+  // The ball is knocked sideways: 30 cm off, outside the old track's gate.
+  for (int k = 30; k < 33; ++k)
+    tracker.update(frame(k * kDt, {det(BallColor::Green, Vec2(1.25, 0.3 + 1.0 * (k - 30) * kDt))}), k * kDt);
+  const FilteredBall* best = tracker.mostEvident();
+  ASSERT_NE(best, nullptr);
+  EXPECT_NE(best->id, 1);
+  EXPECT_GT(best->p_last.y(), 0.29);
+}
+
 } // namespace
 } // namespace gk
