@@ -46,7 +46,8 @@ ReachModel::ReachModel(const ArmConfig& arm, double tolerance, double table_step
 
 ReachModel::ReachModel(const ArmConfig& arm, double tolerance, const std::array<ServoPlantError, 3>& plant,
                        double table_step)
-    : arm_(arm), tolerance_(tolerance), step_(table_step) {
+    : arm_(arm), configured_{arm.shoulder, arm.elbow, arm.wrist}, plant_(plant), tolerance_(tolerance),
+      step_(table_step) {
   if (!(tolerance > 0.0) || !(table_step > 0.0))
     throw std::invalid_argument("ReachModel: tolerance (" + std::to_string(tolerance) + " rad) and table step (" +
                                 std::to_string(table_step) + " rad) must be positive");
@@ -70,7 +71,52 @@ ReachModel::ReachModel(const ArmConfig& arm, double tolerance, const std::array<
     // Settling into the band can be a little faster for a longer move (it arrives with more
     // speed); a planner needs times that never fall as the travel grows.
     for (std::size_t k = 1; k < n; ++k) table_[j][k] = std::max(table_[j][k], table_[j][k - 1]);
+    const std::array<double, kKnots> travels = knotTravels();
+    for (std::size_t k = 0; k < kKnots; ++k)
+      knots_[j][k] = simulateMove(jc, plant[j], lo, lo + std::min(range, travels[k]), tolerance_);
   }
+}
+
+std::array<double, ReachModel::kKnots> ReachModel::knotTravels() {
+  return {degToRad(2.0), degToRad(5.0), degToRad(10.0), degToRad(20.0), degToRad(40.0),
+          degToRad(80.0), degToRad(160.0), degToRad(300.0)};
+}
+
+ReachModel ReachModel::retimed(const std::array<ServoPlantError, 3>& plant) const {
+  ReachModel out = *this;
+  out.plant_ = plant;
+  for (std::size_t j = 0; j < 3; ++j) out.plant_[j].backlash = plant_[j].backlash;
+  const std::array<double, kKnots> travels = knotTravels();
+  for (std::size_t j = 0; j < 3; ++j) {
+    const JointConfig& jc = configured_[j];
+    const double lo = degToRad(jc.min_deg);
+    const double range = degToRad(jc.max_deg - jc.min_deg);
+    std::array<double, kKnots> ratio{};
+    ServoPlantError pj = plant[j];
+    pj.backlash = plant_[j].backlash;  // play is not retimed: the learnt plant has none of its own
+    for (std::size_t k = 0; k < kKnots; ++k) {
+      out.knots_[j][k] = simulateMove(jc, pj, lo, lo + std::min(range, travels[k]), tolerance_);
+      ratio[k] = knots_[j][k] > 0.0 ? out.knots_[j][k] / knots_[j][k] : 1.0;
+    }
+    // The ratio at each table entry's travel, linear between knots, constant beyond them.
+    std::vector<double>& tab = out.table_[j];
+    std::size_t kn = 0;
+    for (std::size_t k = 0; k < tab.size(); ++k) {
+      const double dq = static_cast<double>(k) * step_;
+      while (kn + 1 < kKnots && travels[kn + 1] < dq) ++kn;
+      double r = ratio[kn];
+      if (dq > travels[kn] && kn + 1 < kKnots) {
+        const double f = (dq - travels[kn]) / (travels[kn + 1] - travels[kn]);
+        r = ratio[kn] + f * (ratio[kn + 1] - ratio[kn]);
+      }
+      tab[k] = table_[j][k] * r;
+      if (k > 0) tab[k] = std::max(tab[k], tab[k - 1]);
+    }
+  }
+  out.arm_.shoulder.max_acceleration = configured_[0].max_acceleration * plant[0].acceleration_scale;
+  out.arm_.elbow.max_acceleration = configured_[1].max_acceleration * plant[1].acceleration_scale;
+  out.arm_.wrist.max_acceleration = configured_[2].max_acceleration * plant[2].acceleration_scale;
+  return out;
 }
 
 double ReachModel::jointTime(int j, double dq) const {

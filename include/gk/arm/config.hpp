@@ -105,6 +105,56 @@ struct HomePose {
   }
 };
 
+/// Learning the servos' real speed and acceleration from the arm's reported positions
+/// (ServoLearner): planner.reach_learning. Each joint's drive is fitted on the stretches
+/// of its moves where it is saturated (its goal farther than the P band), as the servo
+/// model's torque-speed line dw/dt = a (u - w / w0), by Bayesian least squares from the
+/// datasheet figures.
+struct ReachLearningConfig {
+  bool enabled = true;          ///< Learn, and time intercepts with what is learnt.
+  /// Seconds of reported positions in one fitted stretch: long enough that position ticks
+  /// do not dominate the velocity change, short against a move (0.1-0.4 s).
+  double window = 0.02;
+  /// Fraction: standard deviation of the prior on each joint's speed and acceleration
+  /// scales (the datasheet's figures are the prior mean). Servos differ +-10 % and a
+  /// supply 1 V low costs 9 % (docs/physics.md), so 0.15 lets a few moves overrule it.
+  double prior_sigma = 0.15;
+  /// Rad/s: velocity error the fit allows for on top of the position ticks' (the model's
+  /// own error: friction, load, a ball against the paddle).
+  double model_noise = 0.15;
+  /// Fraction of the datasheet no-load speed a joint must move at, towards its goal, at
+  /// both ends of a stretch: a stalled or blocked joint is not the servo's speed.
+  double min_speed_fraction = 0.2;
+  /// Residuals beyond this many standard deviations are down-weighted (Huber).
+  double outlier_sigmas = 3.0;
+  /// Seconds of fitted motion over which old evidence fades (a servo warming up slows).
+  double memory = 30.0;
+  /// Seconds from a goal being planned to it acting on the servo, at most: stretches
+  /// begin this long after the goal last changed direction or came within the P band.
+  double goal_lag = 0.015;
+  double min_scale = 0.3;       ///< Lower bound of a learnt speed or acceleration scale.
+  double max_scale = 3.0;       ///< Upper bound of it.
+  /// Fraction: the reach model is retimed when a joint's learnt speed or acceleration
+  /// scale has moved this much since it was last timed (each retiming ~0.3 ms).
+  double retime_threshold = 0.02;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("enabled", enabled, "learn the servos' speed and acceleration and time intercepts with them");
+    v.value("window", window, Range{0.002, 1.0}, "s of reported positions in one fitted stretch");
+    v.value("prior_sigma", prior_sigma, Range{0.001, 10.0}, "fraction, prior std dev of the speed and acceleration scales");
+    v.value("model_noise", model_noise, Range{0.0, 100.0}, "rad/s, velocity error allowed beyond the position ticks'");
+    v.value("min_speed_fraction", min_speed_fraction, Range{0.0, 1.0},
+            "fraction of no-load speed a joint must move at for a stretch to count");
+    v.value("outlier_sigmas", outlier_sigmas, Range{0.5, 100.0}, "residuals beyond this many sigma are down-weighted");
+    v.value("memory", memory, Range{0.1, 1.0e6}, "s of fitted motion over which old evidence fades");
+    v.value("goal_lag", goal_lag, Range{0.0, 1.0}, "s, a planned goal to acting on the servo, at most");
+    v.value("min_scale", min_scale, Range{0.01, 1.0}, "lower bound of a learnt scale");
+    v.value("max_scale", max_scale, Range{1.0, 100.0}, "upper bound of a learnt scale");
+    v.value("retime_threshold", retime_threshold, Range{0.0, 1.0}, "fraction a scale moves before the reach model is retimed");
+  }
+};
+
 struct ArmConfig {
   double upper_length = 0.10;     ///< Metres, shoulder axis to elbow axis (report: upper_len).
   double fore_length = 0.10;      ///< Metres, elbow axis to wrist axis (report: fore_len).

@@ -44,11 +44,26 @@ public:
   /// nullopt when the controller would refuse it.
   std::optional<Reach> reach(const JointAngles& from, const Pose2& paddle, const JointAngles* velocity = nullptr) const;
 
+  /// This model retimed for servos that are `plant` against their datasheet (what
+  /// ServoLearner has learnt): each joint's times scaled by the plant's over this model's
+  /// at travels of 2 to 300 degrees (linear between; ~0.3 ms), braking at the plant's
+  /// acceleration; the gear play stays this model's. Throws std::invalid_argument as ServoMotion::setPlantError does.
+  ReachModel retimed(const std::array<ServoPlantError, 3>& plant) const;
+  /// The plant error it is timed for (the datasheet's: all scales 1).
+  const std::array<ServoPlantError, 3>& plant() const { return plant_; }
+
   const ArmConfig& arm() const { return arm_; }
   double tolerance() const { return tolerance_; }
 
 private:
-  ArmConfig arm_;
+  static constexpr std::size_t kKnots = 8;
+  /// Radians of travel at which retimed() compares the plants.
+  static std::array<double, kKnots> knotTravels();
+
+  ArmConfig arm_;                   ///< As configured, accelerations under plant_.
+  std::array<JointConfig, 3> configured_; ///< The joints as configured (datasheet).
+  std::array<ServoPlantError, 3> plant_{};
+  std::array<std::array<double, kKnots>, 3> knots_{}; ///< Seconds, simulated times at knotTravels() under plant_.
   double tolerance_;
   double step_;
   std::array<std::vector<double>, 3> table_; ///< Seconds, entry k for a travel of k * step_.
