@@ -156,7 +156,8 @@ planner:
   intercept:
     choice: earliest  # kalman: earliest (first point the ball reaches in time) or slack (the one the arm reaches soonest)
     sample_step: 0.01  # m between candidate points on a path
-    time_margin: 0.03  # s the paddle must be in place before the ball
+    time_margin: 0.03  # s the paddle must be in place before the ball (the floor)
+    margin_sigmas: 1.0  # kalman: margin of this many std devs of ball arrival time and reach time (0: time_margin alone)
     reach_tolerance_deg: 1.5  # degrees, a joint within this has arrived
     command_latency: 0.006  # s, plan to goals at the servos
     goal_half_width: 0.175  # m, half width of the goal mouth
@@ -172,6 +173,20 @@ planner:
     y: 0.0  # m, world frame, rebound target for mode point
     max_angle_deg: 30.0  # degrees the paddle may turn from facing the ball
     restitution: 0.6  # ball-on-paddle restitution the aim assumes
+
+  # kalman: the servos' real speed and acceleration learnt from the arm's reported angles
+  reach_learning:
+    enabled: true  # learn the servos' speed and acceleration and time intercepts with them
+    window: 0.02  # s of reported positions in one fitted stretch
+    prior_sigma: 0.15  # fraction, prior std dev of the speed and acceleration scales
+    model_noise: 0.15  # rad/s, velocity error allowed beyond the position ticks'
+    min_speed_fraction: 0.2  # fraction of no-load speed a joint must move at for a stretch to count
+    outlier_sigmas: 3.0  # residuals beyond this many sigma are down-weighted
+    memory: 30.0  # s of fitted motion over which old evidence fades
+    goal_lag: 0.015  # s, a planned goal to acting on the servo, at most
+    min_scale: 0.3  # lower bound of a learnt scale
+    max_scale: 3.0  # upper bound of a learnt scale
+    retime_threshold: 0.02  # fraction a scale moves before the reach model is retimed
 
 # arm geometry, servos and controller
 arm:
@@ -384,6 +399,8 @@ sim:
     backlash_deg: 0.0  # degrees, each servo's total gear play
     camera_position: 0.0  # m, std dev of the true camera position per axis
     camera_angle_deg: 0.0  # degrees, std dev of the true camera angles
+
+  arm_warmup_moves: 8  # arm moves before the match for the kalman planner's servo learning (0: each shot starts from the datasheet)
 
 # transport between the vision, planner and arm processes
 lcm:

@@ -67,6 +67,12 @@ InterceptPlanner::InterceptPlanner(const PlannerConfig& config, std::shared_ptr<
   max_reach_ = a.upper_length + a.fore_length + a.paddle_offset + config_.intercept.ball_radius;
 }
 
+void InterceptPlanner::setReach(std::shared_ptr<const ReachModel> reach, double reach_sigma) {
+  if (!reach) throw std::invalid_argument("InterceptPlanner::setReach: no reach model");
+  reach_ = std::move(reach);
+  reach_sigma_ = std::max(0.0, reach_sigma);
+}
+
 bool InterceptPlanner::threatens(const RollingBall& path, double decel_margin) const {
   const std::optional<double> y = path.goalLineY();
   if (!y) return false;
@@ -80,7 +86,8 @@ bool InterceptPlanner::threatens(const RollingBall& path, double decel_margin) c
 std::vector<Intercept> InterceptPlanner::candidates(const Threat& threat, const JointAngles& q_from,
                                                     double t_start, std::optional<double> margin,
                                                     const JointAngles* w_from) const {
-  const double time_margin = margin.value_or(config_.intercept.time_margin);
+  const double floor_margin = margin.value_or(config_.intercept.time_margin);
+  const double sigmas = margin ? 0.0 : config_.intercept.margin_sigmas;
   std::vector<Intercept> out;
   const RollingBall& path = threat.path;
   const InterceptConfig& ic = config_.intercept;
@@ -119,6 +126,15 @@ std::vector<Intercept> InterceptPlanner::candidates(const Threat& threat, const 
     x.t_ball = *t_s;
     x.t_ready = t_start + ic.command_latency + r->time;
     x.q_goal = r->q_goal;
+    double time_margin = floor_margin;
+    if (sigmas > 0.0) {
+      // Ball there minus paddle there: the arrival time's variance (along-track distance
+      // over speed) and the reach time's, independent.
+      const double speed = std::max(v_s.norm(), 0.05);
+      const double var_ball = threat.along.distanceVariance(*t_s - path.t0) / (speed * speed);
+      const double sd_reach = reach_sigma_ * r->time;
+      time_margin = std::max(time_margin, sigmas * std::sqrt(var_ball + sd_reach * sd_reach));
+    }
     x.in_time = x.t_ready + time_margin <= x.t_ball;
     out.push_back(x);
   }

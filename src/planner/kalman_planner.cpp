@@ -34,8 +34,37 @@ Plan planOf(const std::optional<Intercept>& x) {
 } // namespace
 
 KalmanPlanner::KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach)
-    : config_(config), arm_(arm), tracker_(config.tracker, config.filter), intercept_(config, std::move(reach)),
-      q_ready_(readyJoints(arm)), arm_state_{q_ready_} {}
+    : config_(config), arm_(arm), tracker_(config.tracker, config.filter), intercept_(config, reach),
+      q_ready_(readyJoints(arm)), arm_state_{q_ready_}, datasheet_(reach), reach_(reach),
+      learner_(arm, config.reach_learning) {
+  if (config_.reach_learning.enabled) intercept_.setReach(reach_, reachSigma());
+}
+
+double KalmanPlanner::reachSigma() const {
+  if (!config_.reach_learning.enabled) return 0.0;
+  double s = 0.0;
+  for (int j = 0; j < 3; ++j) s = std::max(s, learner_.estimate(j).speed_sigma / learner_.estimate(j).speed_scale);
+  return s;
+}
+
+void KalmanPlanner::retime() {
+  const std::array<ServoPlantError, 3> want = learner_.plant();
+  const std::array<ServoPlantError, 3>& have = reach_->plant();
+  const double th = config_.reach_learning.retime_threshold;
+  bool moved = false;
+  for (std::size_t j = 0; j < 3; ++j)
+    moved = moved || std::abs(want[j].speed_scale / have[j].speed_scale - 1.0) > th ||
+            std::abs(want[j].acceleration_scale / have[j].acceleration_scale - 1.0) > th;
+  if (moved) reach_ = std::make_shared<const ReachModel>(datasheet_->retimed(want));
+  intercept_.setReach(reach_, reachSigma());
+}
+
+void KalmanPlanner::learntServos(const ServoLearner& learner, std::shared_ptr<const ReachModel> timed) {
+  if (!config_.reach_learning.enabled) return;
+  learner_ = learner;
+  if (timed) reach_ = std::move(timed);
+  retime();
+}
 
 void ArmEstimate::report(const JointAngles& q_present, double t_now) {
   const double dt = t_now - t;
@@ -47,7 +76,12 @@ void ArmEstimate::report(const JointAngles& q_present, double t_now) {
   t = t_now;
 }
 
-void KalmanPlanner::armState(const JointAngles& q_present, double t) { arm_state_.report(q_present, t); }
+void KalmanPlanner::armState(const JointAngles& q_present, double t) {
+  arm_state_.report(q_present, t);
+  if (!config_.reach_learning.enabled) return;
+  learner_.observe(q_present, t);
+  retime();
+}
 
 void KalmanPlanner::reset() {
   tracker_.reset();
@@ -59,6 +93,13 @@ void KalmanPlanner::reset() {
 }
 
 Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
+  const Plan plan = decide(frame, now);
+  if (config_.reach_learning.enabled && plan.target)
+    learner_.goal(plan.target->ball_id == 0 || !last_ ? q_ready_ : last_->q_goal, now);
+  return plan;
+}
+
+Plan KalmanPlanner::decide(const DetectionFrame& frame, double now) {
   tracker_.update(frame, now);
   // The ball met last is dealt with once its contact time, as last predicted from its
   // latest detections, is past: the paddle was there then, and whether it bounced off or
@@ -81,7 +122,20 @@ Plan KalmanPlanner::update(const DetectionFrame& frame, double now) {
     const double decel_sigma = std::sqrt(std::max(0.0, b.filter->covariance()(4, 4)));
     path.decel = std::max(0.0, path.decel - 2.0 * decel_sigma);
     if (!intercept_.threatens(path)) continue;
-    threats_.push_back(Threat{b.id, path, b.p_first});
+    // The filter's along-track covariance at its time, for the margin (state px py vx vy a).
+    const auto& P = b.filter->covariance();
+    const Vec2 u = path.direction();
+    const auto quad = [&](int i, int k) {  // u' P_ik u over the 2x2 blocks i, k in {0 (p), 2 (v)}
+      return u.x() * (P(i, k) * u.x() + P(i, k + 1) * u.y()) + u.y() * (P(i + 1, k) * u.x() + P(i + 1, k + 1) * u.y());
+    };
+    AlongTrackCovariance along;
+    along.ss = quad(0, 0);
+    along.sv = quad(0, 2);
+    along.vv = quad(2, 2);
+    along.sa = u.x() * P(0, 4) + u.y() * P(1, 4);
+    along.va = u.x() * P(2, 4) + u.y() * P(3, 4);
+    along.aa = P(4, 4);
+    threats_.push_back(Threat{b.id, path, b.p_first, along});
   }
   if (threats_.empty()) {
     // A ball lost while the paddle waits for it (hidden behind the arm, as the camera
@@ -150,7 +204,7 @@ void OraclePlanner::replan(double now) {
     // A ball whose path has already crossed the line is past saving.
     const std::optional<double> t_line = b.path.timeAtX(0.0);
     if (t_line && *t_line < now) continue;
-    threats.push_back(Threat{b.id, b.path, b.path.p0});
+    threats.push_back(Threat{b.id, b.path, b.path.p0, {}});
   }
   plan_ = intercept_.plan(threats, arm_state_.q, now, InterceptRule::SoonestArm, &arm_state_.w);
 }

@@ -203,6 +203,45 @@ MatchRunner::MatchRunner(const Config& config) : config_(config) {
                                                     plant_.servos)
                : makeReachModel(config_.planner, config_.arm);
   (void)makePlanner(config_.planner, config_.arm, reach_);
+  if (config_.planner.kind == PlannerKind::Kalman && config_.planner.reach_learning.enabled &&
+      config_.sim.arm_warmup_moves > 0) {
+    auto learner = std::make_shared<ServoLearner>(config_.arm, config_.planner.reach_learning);
+    warmUpArm(config_, plant_, *learner);
+    learnt_reach_ = std::make_shared<const ReachModel>(reach_->retimed(learner->plant()));
+    learnt_ = std::move(learner);
+  }
+}
+
+void MatchRunner::warmUpArm(const Config& c, const TruePlant& plant, ServoLearner& learner) {
+  const std::unique_ptr<SimulatedServoBus> bus = makeServoBus(c, plant);
+  ArmController controller(c.arm, *bus);
+  const JointAngles q_ready = *controller.readyAngles();
+  bus->reset(q_ready);
+  const Pose2 ready{Vec2(c.arm.ready.x, c.arm.ready.y), degToRad(c.arm.ready.heading_deg)};
+  // Out to either post and a third of the way, and back to the ready pose each time: the
+  // moves a keeper makes.
+  const double y_post = c.planner.intercept.goal_half_width;
+  const double ys[] = {y_post, -y_post, y_post / 3.0, -y_post / 3.0};
+  const double control_period = 1.0 / c.arm.control_rate;
+  constexpr double kMoveTime = 0.5;  // seconds per move: every one settles
+  double t = 0.0;
+  double t_next_control = 0.0;
+  for (int m = 0; m < 2 * c.sim.arm_warmup_moves; ++m) {
+    const Pose2 target = m % 2 == 1 ? ready : Pose2{Vec2(c.arm.ready.x, ys[(m / 2) % 4]), 0.0};
+    const double t_end = t + kMoveTime;
+    while (t < t_end) {
+      if (t + 1e-9 >= t_next_control) {
+        bus->setTime(t);
+        const ArmStatus status = controller.cycle(target);
+        if (status.code == ArmStatusCode::Moving) learner.goal(status.q_goal, t);
+        learner.observe(status.q_present, t);
+        t_next_control += control_period;
+      }
+      bus->setTime(t);
+      bus->step(c.sim.physics_dt);
+      t += c.sim.physics_dt;
+    }
+  }
 }
 
 ShotResult MatchRunner::runShot(int index) const { return run(index, false); }
@@ -225,6 +264,7 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   bus.reset(q_ready);
   world.placeArm(q_ready);
   auto planner = makePlanner(c.planner, c.arm, reach_);
+  if (learnt_) planner->learntServos(*learnt_, learnt_reach_);
   std::vector<CameraSlot> cameras = makeCameras(c, plant_, index);
   const double control_period = 1.0 / c.arm.control_rate;
   double t_next_control = 0.0;

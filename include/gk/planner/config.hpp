@@ -1,5 +1,6 @@
 #pragma once
 /// Central planner configuration (report section II.B).
+#include "gk/arm/config.hpp"
 #include "gk/common/schema.hpp"
 
 namespace gk {
@@ -82,7 +83,13 @@ inline constexpr Choice<InterceptChoice> kInterceptChoiceChoices[] = {{"earliest
 struct InterceptConfig {
   InterceptChoice choice = InterceptChoice::Earliest; ///< kalman only; the oracle always takes the most slack.
   double sample_step = 0.01;   ///< Metres between candidate points along a predicted path (TIGERs: 10 mm).
-  double time_margin = 0.03;   ///< Seconds the paddle must be in place before the ball.
+  double time_margin = 0.03;   ///< Seconds the paddle must be in place before the ball: the floor of the margin.
+  /// kalman: the margin grows to this many standard deviations of the uncertainty of
+  /// "ball there minus paddle there": the ball's arrival time at the point (its filter's
+  /// along-track position covariance, propagated to then, over its speed there) and the
+  /// reach time's (the learnt servo speed's relative standard deviation times the reach
+  /// time). 0: time_margin alone.
+  double margin_sigmas = 1.0;
   double reach_tolerance_deg = 1.5; ///< Degrees: a joint within this of its goal has arrived.
   /// Seconds from a plan to its goals reaching the servos: the wait for the next control
   /// cycle (5 ms at 200 Hz) and the bus write. The servos' own command delay is in arm.*.
@@ -102,7 +109,9 @@ struct InterceptConfig {
     v.choice("choice", choice, std::span{kInterceptChoiceChoices},
              "kalman: earliest (first point the ball reaches in time) or slack (the one the arm reaches soonest)");
     v.value("sample_step", sample_step, Range{0.001, 0.2}, "m between candidate points on a path");
-    v.value("time_margin", time_margin, Range{0.0, 1.0}, "s the paddle must be in place before the ball");
+    v.value("time_margin", time_margin, Range{0.0, 1.0}, "s the paddle must be in place before the ball (the floor)");
+    v.value("margin_sigmas", margin_sigmas, Range{0.0, 10.0},
+            "kalman: margin of this many std devs of ball arrival time and reach time (0: time_margin alone)");
     v.value("reach_tolerance_deg", reach_tolerance_deg, Range{0.05, 20.0}, "degrees, a joint within this has arrived");
     v.value("command_latency", command_latency, Range{0.0, 1.0}, "s, plan to goals at the servos");
     v.value("goal_half_width", goal_half_width, Range{0.01, 5.0}, "m, half width of the goal mouth");
@@ -184,6 +193,7 @@ struct PlannerConfig {
   FilterConfig filter;
   InterceptConfig intercept;
   ReboundConfig rebound;
+  ReachLearningConfig reach_learning;
 
   template <class V>
   void visit(V& v) {
@@ -195,6 +205,8 @@ struct PlannerConfig {
     v.section("filter", filter, "kalman: extended Kalman filter per ball");
     v.section("intercept", intercept, "kalman and oracle: choosing where the paddle meets the ball");
     v.section("rebound", rebound, "kalman and oracle: where a blocked ball is sent");
+    v.section("reach_learning", reach_learning,
+              "kalman: the servos' real speed and acceleration learnt from the arm's reported angles");
   }
 };
 

@@ -3,6 +3,7 @@
 /// predicted path, each timed for the arm by the reach model (the servos' own motion),
 /// the earliest one the arm reaches with margin chosen, several balls scheduled to save
 /// the most, the paddle turned to send the ball where ReboundConfig says.
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <span>
@@ -14,11 +15,32 @@
 
 namespace gk {
 
+/// The covariance of a ball's along-track state at its path's t0: position s along the
+/// path's direction, speed along it, and deceleration.
+struct AlongTrackCovariance {
+  double ss = 0.0; ///< m^2.
+  double sv = 0.0; ///< m^2/s.
+  double vv = 0.0; ///< m^2/s^2.
+  double sa = 0.0; ///< m^2/s^2.
+  double va = 0.0; ///< m^2/s^3.
+  double aa = 0.0; ///< m^2/s^4.
+
+  /// m^2: the variance of the distance travelled dt seconds after t0 (linearised,
+  /// s + v dt - a dt^2 / 2).
+  double distanceVariance(double dt) const {
+    const double h = 0.5 * dt * dt;
+    return std::max(0.0, ss + 2.0 * dt * sv + dt * dt * vv - 2.0 * h * sa - 2.0 * h * dt * va + h * h * aa);
+  }
+};
+
 /// A ball that will cross the goal mouth unless stopped.
 struct Threat {
   int id = 0;
   RollingBall path;          ///< Predicted motion, frame W.
   Vec2 origin{0.0, 0.0};     ///< Metres, frame W: where it was first seen (rebound mode thrower).
+  /// Along-track uncertainty of path at path.t0; all zero (a known ball: the oracle) leaves
+  /// the margin at time_margin.
+  AlongTrackCovariance along;
 };
 
 /// One way of meeting a ball.
@@ -62,7 +84,8 @@ public:
   /// Every candidate on the threat's path that the arm can take from `q_from` (moving at
   /// `w_from` rad/s if given), the goals being sent at `t_start` (seconds), in the order the
   /// ball reaches them; in time means ready `margin` seconds before the ball (default
-  /// intercept.time_margin).
+  /// intercept.time_margin, widened to margin_sigmas standard deviations of the ball's
+  /// arrival and the reach time where that is more).
   std::vector<Intercept> candidates(const Threat& threat, const JointAngles& q_from, double t_start,
                                     std::optional<double> margin = std::nullopt,
                                     const JointAngles* w_from = nullptr) const;
@@ -81,11 +104,17 @@ public:
   /// Forgets the last choice.
   void reset() { last_.reset(); }
 
+  /// Times the arm with `reach` from now on (the same arm, retimed for learnt servos), whose
+  /// times have relative standard deviation `reach_sigma` (fraction; it widens the margin by
+  /// intercept.margin_sigmas). Throws std::invalid_argument if `reach` is null.
+  void setReach(std::shared_ptr<const ReachModel> reach, double reach_sigma);
+
 private:
   std::optional<Intercept> pick(const std::vector<Intercept>& c, InterceptRule rule, double after) const;
 
   PlannerConfig config_;
   std::shared_ptr<const ReachModel> reach_;
+  double reach_sigma_ = 0.0; ///< Fraction: relative standard deviation of reach times.
   double max_reach_ = 0.0; ///< Metres from the shoulder axis beyond which no ball centre is met.
   std::optional<Intercept> last_;
 };

@@ -4,6 +4,7 @@
 /// and met where InterceptPlanner says; the ready pose when nothing threatens.
 #include <memory>
 
+#include "gk/arm/reach_learning.hpp"
 #include "gk/planner/intercept.hpp"
 #include "gk/planner/kalman_tracker.hpp"
 #include "gk/planner/planner.hpp"
@@ -23,14 +24,24 @@ struct ArmEstimate {
 class KalmanPlanner final : public Planner {
 public:
   /// Throws std::invalid_argument on bad settings or a ready pose the arm cannot take.
+  /// `reach` is the datasheet's; with planner.reach_learning it is retimed as the servos
+  /// are learnt from armState and the goals this planner sets.
   KalmanPlanner(const PlannerConfig& config, const ArmConfig& arm, std::shared_ptr<const ReachModel> reach);
 
   Plan update(const DetectionFrame& frame, double now) override;
   void armState(const JointAngles& q_present, double t) override;
+  /// Forgets every ball and the arm's state; what it learnt of the servos stays (they are
+  /// the same servos).
   void reset() override;
+  /// Starts from what `learner` knows of the servos (a robot that has played before), with
+  /// `timed` its reach model already retimed for learner.plant() (built when null).
+  void learntServos(const ServoLearner& learner, std::shared_ptr<const ReachModel> timed) override;
   std::vector<TrackSummary> tracks() const override;
 
   const KalmanTracker& tracker() const { return tracker_; }
+  const ServoLearner& learner() const { return learner_; }
+  /// The reach model intercepts are timed with now.
+  const ReachModel& reach() const { return *reach_; }
   /// The threats of the last update, as predicted then.
   const std::vector<Threat>& threats() const { return threats_; }
 
@@ -41,6 +52,14 @@ private:
   InterceptPlanner intercept_;
   JointAngles q_ready_{};
   ArmEstimate arm_state_;
+  std::shared_ptr<const ReachModel> datasheet_; ///< The reach model as given.
+  std::shared_ptr<const ReachModel> reach_;     ///< The one in use (retimed for learner_).
+  ServoLearner learner_;
+  Plan decide(const DetectionFrame& frame, double now);
+  /// Retimes the reach model if a learnt scale has moved by retime_threshold.
+  void retime();
+  /// Relative standard deviation of reach times: the least certain joint's speed.
+  double reachSigma() const;
   std::vector<Threat> threats_;
   std::optional<Intercept> last_; ///< The intercept of the last update that had one.
   std::vector<int> met_;          ///< Tracks met by the paddle and gone off their path since.

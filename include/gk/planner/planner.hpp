@@ -8,6 +8,7 @@
 #include "gk/arm/config.hpp"
 #include "gk/arm/kinematics.hpp"
 #include "gk/arm/reach.hpp"
+#include "gk/arm/reach_learning.hpp"
 #include "gk/common/geometry.hpp"
 #include "gk/planner/ball_model.hpp"
 #include "gk/planner/config.hpp"
@@ -60,6 +61,9 @@ public:
   virtual Plan onTruth(const BallTruth& /*ball*/, double /*now*/) { return {}; }
   /// Forgets every ball (between independent shots).
   virtual void reset() = 0;
+  /// What is known of the servos already (planner.reach_learning), and the reach model
+  /// retimed for it if at hand (null: the planner retimes). Only kalman learns.
+  virtual void learntServos(const ServoLearner& /*learner*/, std::shared_ptr<const ReachModel> /*timed*/) {}
   virtual std::vector<TrackSummary> tracks() const = 0;
 };
 

@@ -541,6 +541,11 @@ struct SimConfig {
   RenderConfig render;
   TimingConfig timing;
   ModelErrorConfig model_error;
+  /// Moves the arm makes between the ready pose and points across the goal mouth before the
+  /// match, watched by the kalman planner's servo learning (planner.reach_learning): every
+  /// shot starts from what a robot that had made them knows of its servos, as the robot's
+  /// planner, which runs from shot to shot, does. 0: every shot starts from the datasheet.
+  int arm_warmup_moves = 8;
 
   template <class V>
   void visit(V& v) {
@@ -563,6 +568,8 @@ struct SimConfig {
     v.section("render", render, "rendered D435: scene colours, lighting and depth artefacts");
     v.section("timing", timing, "camera pipeline timing: latency jitter, stalls, lost frames, timestamp errors");
     v.section("model_error", model_error, "the simulated robot against the planner's model: servos, supply, camera pose");
+    v.value("arm_warmup_moves", arm_warmup_moves, Range{0, 1000},
+            "arm moves before the match for the kalman planner's servo learning (0: each shot starts from the datasheet)");
   }
 };
 

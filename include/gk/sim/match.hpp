@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gk/arm/reach.hpp"
+#include "gk/arm/reach_learning.hpp"
 #include "gk/config/config.hpp"
 #include "gk/sim/model_error.hpp"
 #include "gk/sim/shots.hpp"
@@ -102,13 +103,21 @@ public:
   const Config& config() const { return config_; }
   /// The robot as it truly is this match (sim.model_error).
   const TruePlant& plant() const { return plant_; }
+  /// What the kalman planner learnt of the servos before the first shot
+  /// (sim.arm_warmup_moves); null when it does not learn.
+  const ServoLearner* learnt() const { return learnt_.get(); }
 
 private:
   ShotResult run(int index, bool real_time) const;
+  /// sim.arm_warmup_moves of the arm under `plant`, reported to `learner` as the planner would.
+  static void warmUpArm(const Config& c, const TruePlant& plant, ServoLearner& learner);
 
   Config config_;
   std::shared_ptr<const ReachModel> reach_; ///< Shared by every shot's planner: the datasheet's, the true plant's for the oracle.
   TruePlant plant_; ///< The robot as it truly is this match (sim.model_error).
+  /// What the kalman planner learnt of the servos in sim.arm_warmup_moves; null without.
+  std::shared_ptr<const ServoLearner> learnt_;
+  std::shared_ptr<const ReachModel> learnt_reach_; ///< reach_ retimed for learnt_.
 };
 
 /// Lays out shot's felt (slope, seam) and the balls lying on it in a new world, before any

@@ -34,7 +34,7 @@ JointAngles ready() {
 Threat shot(int id, double x0, double y0, double aim_y, double speed, double t0 = 0.0, double decel = 0.3) {
   const Vec2 p0(x0, y0);
   const Vec2 v0 = (Vec2(0.0, aim_y) - p0).normalized() * speed;
-  return Threat{id, RollingBall{t0, p0, v0, decel}, p0};
+  return Threat{id, RollingBall{t0, p0, v0, decel}, p0, {}};
 }
 
 // A path that misses the goal mouth, stops short of it, or rolls away is no threat; one
@@ -117,7 +117,7 @@ TEST(InterceptPlanner, FastBallLaterPoint) {
 // Out of reach: a path that passes 0.5 m from the base has no candidate and no plan.
 TEST(InterceptPlanner, OutOfReach) {
   InterceptPlanner ip(blockConfig(), reach());
-  const Threat th{1, RollingBall{0.0, Vec2(2.0, 0.5), Vec2(-2.0, 0.0), 0.0}, Vec2(2.0, 0.5)};
+  const Threat th{1, RollingBall{0.0, Vec2(2.0, 0.5), Vec2(-2.0, 0.0), 0.0}, Vec2(2.0, 0.5), {}};
   EXPECT_TRUE(ip.candidates(th, ready(), 0.0).empty());
   const Threat threats[] = {th};
   EXPECT_FALSE(ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall));
@@ -235,6 +235,57 @@ TEST(OraclePlanner, PlansFromTheTruth) {
   const Plan later = oracle.update(DetectionFrame{}, plan.target->t_arrival + 0.1);
   ASSERT_TRUE(later.target);
   EXPECT_EQ(later.target->ball_id, 0);
+}
+
+} // namespace
+} // namespace gk
+
+namespace gk {
+namespace {
+
+// An uncertain arrival time widens the margin: a ball whose along-track position is known
+// only to more than the largest slack (at under 2 m/s, two sigma of time exceed it) is in
+// time nowhere, where a well-known one was; with margin_sigmas 0 the fixed time_margin
+// decides as before.
+TEST(InterceptPlanner, MarginGrowsWithTheBallsUncertainty) {
+  PlannerConfig cfg = blockConfig();
+  cfg.intercept.margin_sigmas = 2.0;
+  const InterceptPlanner ip(cfg, reach());
+  const Threat known = shot(1, 1.5, 0.1, 0.0, 2.0);
+  const std::vector<Intercept> a = ip.candidates(known, ready(), 0.0);
+  double max_slack = 0.0;
+  int in_time = 0;
+  for (const Intercept& x : a)
+    if (x.in_time) {
+      max_slack = std::max(max_slack, x.slack());
+      ++in_time;
+    }
+  ASSERT_GT(in_time, 0);
+  Threat vague = known;
+  vague.along.ss = (max_slack + 0.01) * (max_slack + 0.01);
+  const std::vector<Intercept> b = ip.candidates(vague, ready(), 0.0);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_FALSE(b[k].in_time) << k;
+  cfg.intercept.margin_sigmas = 0.0;
+  const InterceptPlanner fixed(cfg, reach());
+  const std::vector<Intercept> c = fixed.candidates(vague, ready(), 0.0);
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(c[k].in_time, a[k].in_time) << k;
+}
+
+// A reach model retimed for slower servos makes intercepts later: the planner's times are
+// the learnt servos', and their uncertainty widens the margin.
+TEST(InterceptPlanner, RetimedReachIsSlower) {
+  const PlannerConfig cfg = blockConfig();
+  InterceptPlanner ip(cfg, reach());
+  const Threat th = shot(1, 1.5, 0.1, 0.0, 2.0);
+  const std::vector<Intercept> a = ip.candidates(th, ready(), 0.0);
+  std::array<ServoPlantError, 3> slow{};
+  for (ServoPlantError& e : slow) e.speed_scale = 0.8;
+  ip.setReach(std::make_shared<const ReachModel>(reach()->retimed(slow)), 0.0);
+  const std::vector<Intercept> b = ip.candidates(th, ready(), 0.0);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_GE(b[k].t_ready, a[k].t_ready) << k;
+  EXPECT_GT(b.back().t_ready - a.back().t_ready, 0.01);
 }
 
 } // namespace

@@ -228,3 +228,19 @@ TEST(Match, FastCloseShots) {
 }
 
 } // namespace gk
+
+// Servos 20 % slower than their datasheet (a 10 V supply) are learnt, through the emulated
+// Dynamixel bus, in the warm-up moves: every shot's kalman planner starts from them.
+TEST(Match, WarmUpLearnsSlowServos) {
+  Config c;
+  c.sim.model_error.supply_voltage = 10.0;
+  MatchRunner runner(c);
+  ASSERT_NE(runner.learnt(), nullptr);
+  for (int j = 0; j < 3; ++j) {
+    const double truth = runner.plant().servos[static_cast<std::size_t>(j)].speed_scale;
+    EXPECT_NEAR(truth, 0.8, 0.01);
+    EXPECT_NEAR(runner.learnt()->estimate(j).speed_scale, truth, 0.03) << "joint " << j;
+  }
+  c.sim.arm_warmup_moves = 0;
+  EXPECT_EQ(MatchRunner(c).learnt(), nullptr);
+}
