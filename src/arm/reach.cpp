@@ -88,6 +88,9 @@ ReachModel ReachModel::retimed(const std::array<ServoPlantError, 3>& plant) cons
   for (std::size_t j = 0; j < 3; ++j) out.plant_[j].backlash = plant_[j].backlash;
   const std::array<double, kKnots> travels = knotTravels();
   for (std::size_t j = 0; j < 3; ++j) {
+    // A joint whose plant is unchanged keeps its times (retiming costs ~0.1 ms a joint).
+    if (plant[j].speed_scale == plant_[j].speed_scale && plant[j].acceleration_scale == plant_[j].acceleration_scale)
+      continue;
     const JointConfig& jc = configured_[j];
     const double lo = degToRad(jc.min_deg);
     const double range = degToRad(jc.max_deg - jc.min_deg);

@@ -48,13 +48,16 @@ double KalmanPlanner::reachSigma() const {
 }
 
 void KalmanPlanner::retime() {
-  const std::array<ServoPlantError, 3> want = learner_.plant();
   const std::array<ServoPlantError, 3>& have = reach_->plant();
+  std::array<ServoPlantError, 3> want = learner_.plant();
   const double th = config_.reach_learning.retime_threshold;
   bool moved = false;
-  for (std::size_t j = 0; j < 3; ++j)
-    moved = moved || std::abs(want[j].speed_scale / have[j].speed_scale - 1.0) > th ||
-            std::abs(want[j].acceleration_scale / have[j].acceleration_scale - 1.0) > th;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const bool joint_moved = std::abs(want[j].speed_scale / have[j].speed_scale - 1.0) > th ||
+                             std::abs(want[j].acceleration_scale / have[j].acceleration_scale - 1.0) > th;
+    if (!joint_moved) want[j] = have[j];  // only the joints that moved are retimed
+    moved = moved || joint_moved;
+  }
   if (moved) reach_ = std::make_shared<const ReachModel>(datasheet_->retimed(want));
   intercept_.setReach(reach_, reachSigma());
 }
