@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -41,13 +43,18 @@ double simulateMove(const JointConfig& joint, const ServoPlantError& plant, doub
 
 } // namespace
 
+struct ReachModel::KnotCache {
+  std::mutex mutex;
+  std::array<std::map<long, std::array<double, ReachModel::kKnots>>, 3> by_joint;
+};
+
 ReachModel::ReachModel(const ArmConfig& arm, double tolerance, double table_step)
     : ReachModel(arm, tolerance, std::array<ServoPlantError, 3>{}, table_step) {}
 
 ReachModel::ReachModel(const ArmConfig& arm, double tolerance, const std::array<ServoPlantError, 3>& plant,
                        double table_step)
     : arm_(arm), configured_{arm.shoulder, arm.elbow, arm.wrist}, plant_(plant), tolerance_(tolerance),
-      step_(table_step) {
+      step_(table_step), knot_cache_(std::make_shared<KnotCache>()) {
   if (!(tolerance > 0.0) || !(table_step > 0.0))
     throw std::invalid_argument("ReachModel: tolerance (" + std::to_string(tolerance) + " rad) and table step (" +
                                 std::to_string(table_step) + " rad) must be positive");
@@ -78,8 +85,9 @@ ReachModel::ReachModel(const ArmConfig& arm, double tolerance, const std::array<
 }
 
 std::array<double, ReachModel::kKnots> ReachModel::knotTravels() {
-  return {degToRad(2.0), degToRad(5.0), degToRad(10.0), degToRad(20.0), degToRad(40.0),
-          degToRad(80.0), degToRad(160.0), degToRad(300.0)};
+  return {degToRad(1.0),  degToRad(2.0),  degToRad(3.5),  degToRad(5.0),   degToRad(7.5),   degToRad(10.0),
+          degToRad(15.0), degToRad(20.0), degToRad(30.0), degToRad(40.0),  degToRad(60.0),  degToRad(80.0),
+          degToRad(120.0), degToRad(160.0), degToRad(230.0), degToRad(300.0)};
 }
 
 ReachModel ReachModel::retimed(const std::array<ServoPlantError, 3>& plant) const {
@@ -88,7 +96,7 @@ ReachModel ReachModel::retimed(const std::array<ServoPlantError, 3>& plant) cons
   for (std::size_t j = 0; j < 3; ++j) out.plant_[j].backlash = plant_[j].backlash;
   const std::array<double, kKnots> travels = knotTravels();
   for (std::size_t j = 0; j < 3; ++j) {
-    // A joint whose plant is unchanged keeps its times (retiming costs ~0.1 ms a joint).
+    // A joint whose plant is unchanged keeps its times.
     if (plant[j].speed_scale == plant_[j].speed_scale && plant[j].acceleration_scale == plant_[j].acceleration_scale)
       continue;
     const JointConfig& jc = configured_[j];
@@ -97,8 +105,31 @@ ReachModel ReachModel::retimed(const std::array<ServoPlantError, 3>& plant) cons
     std::array<double, kKnots> ratio{};
     ServoPlantError pj = plant[j];
     pj.backlash = plant_[j].backlash;  // play is not retimed: the learnt plant has none of its own
+    // Validates the scales as the servo model does (throws for bad ones).
+    ServoMotion(servoModelData(jc.model), jc).setPlantError(pj);
+    // q'' = a (u(q) - q' / w): speed scale m with acceleration scale c m^2 is the motion at
+    // (1, c) run 1/m times slower after the command delay. c is binned by 0.5 % (log).
+    const double m = pj.speed_scale;
+    const long bin = std::lround(std::log(pj.acceleration_scale / (m * m)) / std::log(1.005));
+    std::array<double, kKnots> unit{};
+    {
+      const std::lock_guard<std::mutex> lock(knot_cache_->mutex);
+      auto& cache = knot_cache_->by_joint[j];
+      auto it = cache.find(bin);
+      if (it == cache.end()) {
+        ServoPlantError pc = pj;
+        pc.speed_scale = 1.0;
+        pc.acceleration_scale = std::pow(1.005, static_cast<double>(bin));
+        for (std::size_t k = 0; k < kKnots; ++k)
+          unit[k] = simulateMove(jc, pc, lo, lo + std::min(range, travels[k]), tolerance_);
+        cache.emplace(bin, unit);
+      } else {
+        unit = it->second;
+      }
+    }
+    const double delay = jc.command_delay;
     for (std::size_t k = 0; k < kKnots; ++k) {
-      out.knots_[j][k] = simulateMove(jc, pj, lo, lo + std::min(range, travels[k]), tolerance_);
+      out.knots_[j][k] = unit[k] > delay ? delay + (unit[k] - delay) / m : unit[k];
       ratio[k] = knots_[j][k] > 0.0 ? out.knots_[j][k] / knots_[j][k] : 1.0;
     }
     // The ratio at each table entry's travel, linear between knots, constant beyond them.

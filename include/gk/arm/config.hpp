@@ -135,7 +135,7 @@ struct ReachLearningConfig {
   double min_scale = 0.3;       ///< Lower bound of a learnt speed or acceleration scale.
   double max_scale = 3.0;       ///< Upper bound of it.
   /// Fraction: the reach model is retimed when a joint's learnt speed or acceleration
-  /// scale has moved this much since it was last timed (each retiming ~0.3 ms).
+  /// scale has moved this much since it was last timed (a plant seen before costs microseconds).
   double retime_threshold = 0.02;
 
   template <class V>

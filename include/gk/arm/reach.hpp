@@ -3,6 +3,7 @@
 /// timed once per joint and looked up, so a planner can rank hundreds of candidate
 /// intercept points per frame against what the servos can really do.
 #include <array>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -46,8 +47,12 @@ public:
 
   /// This model retimed for servos that are `plant` against their datasheet (what
   /// ServoLearner has learnt): each joint's times scaled by the plant's over this model's
-  /// at travels of 2 to 300 degrees (linear between; ~0.3 ms), braking at the plant's
-  /// acceleration; the gear play stays this model's. Throws std::invalid_argument as ServoMotion::setPlantError does.
+  /// at travels of 2 to 300 degrees (linear between), braking at the plant's
+  /// acceleration; the gear play stays this model's. The servo's motion with speed scale m
+  /// and acceleration scale c m^2 is its motion at speed scale 1 and acceleration c run
+  /// 1/m times slower, so only c is simulated, once per 0.5 % bin of c and joint; the
+  /// result is kept (shared by this model and the models retimed from it, thread-safe),
+  /// so retiming to a plant seen before costs microseconds, a new one ~0.1 ms a joint. Throws std::invalid_argument as ServoMotion::setPlantError does.
   ReachModel retimed(const std::array<ServoPlantError, 3>& plant) const;
   /// The plant error it is timed for (the datasheet's: all scales 1).
   const std::array<ServoPlantError, 3>& plant() const { return plant_; }
@@ -56,7 +61,7 @@ public:
   double tolerance() const { return tolerance_; }
 
 private:
-  static constexpr std::size_t kKnots = 8;
+  static constexpr std::size_t kKnots = 16;
   /// Radians of travel at which retimed() compares the plants.
   static std::array<double, kKnots> knotTravels();
 
@@ -67,6 +72,9 @@ private:
   double tolerance_;
   double step_;
   std::array<std::vector<double>, 3> table_; ///< Seconds, entry k for a travel of k * step_.
+  struct KnotCache;
+  /// Simulated knot times at speed scale 1 by joint and acceleration bin (see retimed()).
+  std::shared_ptr<KnotCache> knot_cache_;
 };
 
 } // namespace gk

@@ -179,5 +179,36 @@ TEST(ReachModel, RetimedMatchesTheTruePlant) {
   EXPECT_DOUBLE_EQ(retimed.plant()[0].speed_scale, 0.8);
 }
 
+// The cheap retiming (speed scaled out exactly, acceleration from cached knot times)
+// against the full re-simulation of every table entry (ReachModel's own timing of the
+// plant), for the slow servos the learner meets, speed and acceleration off apart: every
+// joint time within 5 % + 4 ms, and never faster for a slower servo. Known limit (of the
+// knot ratios, as before the cache): a servo much more damped than its datasheet
+// (acceleration / speed^2 below ~0.75) has wrist times at 20-40 deg up to ~40 ms short.
+TEST(ReachModel, RetimedTracksTheFullResimulation) {
+  const ArmConfig arm;
+  const double tol = degToRad(1.5);
+  const ReachModel datasheet(arm, tol);
+  for (double s : {0.7, 0.8, 0.9})
+    for (double a : {0.7, 0.8, 0.9, 1.0, 1.1}) {
+      const std::array<ServoPlantError, 3> plant = uniformPlant(s, a);
+      const ReachModel truth(arm, tol, plant);
+      const ReachModel retimed = datasheet.retimed(plant);
+      for (int j = 0; j < 3; ++j)
+        for (double dq = 0.0; dq <= 3.0; dq += 0.01) {
+          const double want = truth.jointTime(j, dq);
+          EXPECT_NEAR(retimed.jointTime(j, dq), want, 0.05 * want + 0.004)
+              << "speed " << s << " accel " << a << " joint " << j << " travel " << dq;
+          if (s < 1.0 && a < 1.0) {
+            EXPECT_GE(retimed.jointTime(j, dq), datasheet.jointTime(j, dq));
+          }
+        }
+      // Retiming a retimed model goes where retiming the datasheet does.
+      const ReachModel twice = datasheet.retimed(uniformPlant(0.9, 0.9)).retimed(plant);
+      for (int j = 0; j < 3; ++j)
+        for (double dq : {0.05, 0.5, 2.0}) EXPECT_NEAR(twice.jointTime(j, dq), retimed.jointTime(j, dq), 1e-3);
+    }
+}
+
 } // namespace
 } // namespace gk
