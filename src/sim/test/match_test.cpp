@@ -227,10 +227,9 @@ TEST(Match, FastCloseShots) {
   EXPECT_NE(board.table().find("5.0-6.0 m/s"), std::string::npos);
 }
 
-} // namespace gk
-
 // Servos 20 % slower than their datasheet (a 10 V supply) are learnt, through the emulated
-// Dynamixel bus, in the warm-up moves: every shot's kalman planner starts from them.
+// Dynamixel bus, in the warm-up moves: every shot's kalman planner starts from them (the
+// shoulder and wrist; the warm-up never saturates the elbow).
 TEST(Match, WarmUpLearnsSlowServos) {
   Config c;
   c.sim.model_error.supply_voltage = 10.0;
@@ -239,8 +238,19 @@ TEST(Match, WarmUpLearnsSlowServos) {
   for (int j = 0; j < 3; ++j) {
     const double truth = runner.plant().servos[static_cast<std::size_t>(j)].speed_scale;
     EXPECT_NEAR(truth, 0.8, 0.01);
-    EXPECT_NEAR(runner.learnt()->estimate(j).speed_scale, truth, 0.03) << "joint " << j;
+    const ServoEstimate& e = runner.learnt()->estimate(j);
+    // The elbow turns less than its P band in a keeper's moves along the goal line, so it is
+    // never driven saturated there and keeps its datasheet (nothing to learn from).
+    if (j == 1) {
+      EXPECT_EQ(e.stretches, 0);
+      EXPECT_DOUBLE_EQ(e.speed_scale, 1.0);
+      continue;
+    }
+    EXPECT_GT(e.stretches, 0) << "joint " << j;
+    EXPECT_NEAR(e.speed_scale, truth, 0.03) << "joint " << j << ", " << e.stretches << " stretches";
   }
   c.sim.arm_warmup_moves = 0;
   EXPECT_EQ(MatchRunner(c).learnt(), nullptr);
 }
+
+} // namespace gk
