@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "frames.hpp"
+#include "gk/common/rng.hpp"
 #include "gk/planner/kalman_planner.hpp"
 #include "gk/planner/line_fit.hpp"
 #include "gk/planner/planner.hpp"
@@ -222,6 +223,46 @@ TEST(KalmanPlanner, PlansAnInterceptThenReady) {
   ASSERT_TRUE(plan.target);
   EXPECT_EQ(plan.target->ball_id, 0);
   EXPECT_DOUBLE_EQ(plan.target->paddle.p.x(), ArmConfig{}.ready.x);
+}
+
+// A ball at rest on the felt in front of the goal, seen for 5 s with 2 mm of noise, is
+// never taken for a threat: its noisy speed is no path to the goal.
+TEST(KalmanPlanner, BallAtRestIsNoThreat) {
+  KalmanPlanner planner(PlannerConfig{}, ArmConfig{}, reach());
+  Rng rng(12);
+  constexpr double kDt = 1.0 / 60.0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * kDt;
+    Detection d;
+    d.color = BallColor::Orange;
+    d.p_W = Vec3(0.6 + rng.normal(0.0, 0.002), 0.05 + rng.normal(0.0, 0.002), 0.021);
+    d.cov_W = Mat3::Identity() * 4e-6;
+    const Plan plan = planner.update(test::frame(t, {d}), t + 0.04);
+    ASSERT_TRUE(planner.threats().empty()) << "frame " << k;
+    ASSERT_TRUE(plan.target);
+    EXPECT_EQ(plan.target->ball_id, 0) << "frame " << k;
+  }
+}
+
+// A ball first seen 0.2 s after its release (under the hand, out of view) is still met:
+// the track starts from its first two sightings and the paddle crosses its path in time.
+TEST(KalmanPlanner, LateFirstSightingIsStillMet) {
+  KalmanPlanner planner(PlannerConfig{}, ArmConfig{}, reach());
+  const Threat th = shot(1, 2.0, 0.1, 0.03, 3.0);
+  Plan plan;
+  constexpr double kDt = 1.0 / 60.0;
+  for (int k = 12; k < 24; ++k) {
+    const double t = k * kDt;
+    Detection d;
+    d.color = BallColor::Green;
+    d.p_W = Vec3(th.path.position(t).x(), th.path.position(t).y(), 0.021);
+    d.cov_W = Mat3::Identity() * 1e-6;
+    plan = planner.update(test::frame(t, {d}), t + 0.04);
+  }
+  ASSERT_TRUE(plan.target);
+  EXPECT_EQ(plan.target->ball_id, 1);
+  const Vec2 face = plan.target->paddle.p + unitVector(plan.target->paddle.theta) * PlannerConfig{}.intercept.ball_radius;
+  EXPECT_LT((Line2{th.path.p0, th.path.direction()}).distance(face), 0.01);
 }
 
 // The oracle plans at the release from the truth alone, before any frame.
