@@ -19,6 +19,15 @@ fi
 check "bench planner --preset hard exits 0" test $? -eq 0
 check "bench planner --preset hard says so" grep -q "preset hard" "$tmp/outh"
 check "bench JSON names the preset" grep -q '"preset": "hard"' "$tmp/bph.json"
+# The save-rate curves are drawn from that JSON; a file that is not a bench's is refused.
+plot="$(dirname "$0")/../../../scripts/plot_bench.py"
+if command -v python3 >/dev/null; then
+  python3 "$plot" "$tmp/curves.svg" "$tmp/bph.json" 2>"$tmp/errplot"
+  check "plot_bench.py draws the curves" grep -q "<polyline" "$tmp/curves.svg"
+  echo '{"shots": 1}' >"$tmp/notbench.json"
+  python3 "$plot" "$tmp/x.svg" "$tmp/notbench.json" 2>"$tmp/errplot"
+  check "plot_bench.py refuses a JSON without planners" test $? -eq 2
+fi
 "$gk" bench planner --shots 4 --preset harder >/dev/null 2>"$tmp/errp"
 check "an unknown --preset exits 2" test $? -eq 2
 check "an unknown --preset is named" grep -q "harder" "$tmp/errp"
