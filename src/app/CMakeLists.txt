@@ -84,4 +84,8 @@ grep -q -- "--range-edges" "$err" || { echo "--range-edges: the error does not n
   set_tests_properties(bench_planner_smoke PROPERTIES TIMEOUT 300)
   add_test(NAME calibrate_cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/calibrate_cli_test.sh $<TARGET_FILE:goalkeeper>)
   set_tests_properties(calibrate_cli_end_to_end PROPERTIES TIMEOUT 300)
+  # scripts/tracks' converters on tiny synthetic inputs (no recorded data, no network);
+  # skipped (77) without python3.
+  add_test(NAME tracks_converters COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/tracks/selftest.sh)
+  set_tests_properties(tracks_converters PROPERTIES TIMEOUT 120 LABELS tracks SKIP_RETURN_CODE 77)
 endif()
