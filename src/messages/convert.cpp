@@ -1,5 +1,6 @@
 #include "gk/messages/convert.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -292,6 +293,8 @@ std::vector<std::uint8_t> encodeWorld(const WorldState& world, std::int64_t utim
     b.decel = s.decel;
     b.has_goal_line_y = s.goal_line_y.has_value();
     b.goal_line_y = s.goal_line_y.value_or(0.0);
+    b.schedule_rank = static_cast<std::int8_t>(std::clamp(s.schedule_rank, 0, 127));
+    b.t_meet = s.t_meet;
     m.balls.push_back(b);
   }
   m.num_balls = static_cast<std::int32_t>(m.balls.size());
@@ -317,8 +320,13 @@ Decoded<WorldState> decodeWorld(const void* data, std::size_t size) {
   for (std::size_t i = 0; i < m->balls.size(); ++i) {
     const gklcm::tracked_ball_t& b = m->balls[i];
     const std::optional<BallColor> c = colourOf(b.color);
-    if (!c || !allFinite(b.p) || !allFinite(b.v) || !finite(b.t) || !finite(b.odds) || !finite(b.decel)) {
+    if (!c || !allFinite(b.p) || !allFinite(b.v) || !finite(b.t) || !finite(b.odds) || !finite(b.decel) ||
+        !finite(b.t_meet)) {
       out.error = fmt::format("world_state_t: balls[{}] has an unknown colour or a value that is not finite", i);
+      return out;
+    }
+    if (b.schedule_rank < 0 || b.schedule_rank > kMaxBalls) {
+      out.error = fmt::format("world_state_t: balls[{}].schedule_rank {} is outside 0..{}", i, b.schedule_rank, kMaxBalls);
       return out;
     }
     TrackSummary s;
@@ -331,6 +339,8 @@ Decoded<WorldState> decodeWorld(const void* data, std::size_t size) {
     s.v = Vec2(b.v[0], b.v[1]);
     s.decel = b.decel;
     if (b.has_goal_line_y) s.goal_line_y = b.goal_line_y;
+    s.schedule_rank = b.schedule_rank;
+    s.t_meet = b.t_meet;
     w.balls.push_back(s);
   }
   const std::optional<Plan> plan = planOf(m->plan, out.error);

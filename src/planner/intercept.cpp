@@ -159,6 +159,7 @@ std::optional<Intercept> InterceptPlanner::pick(const std::vector<Intercept>& c,
 
 std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats, const JointAngles& q_now,
                                                 double t_now, InterceptRule rule, const JointAngles* w_now) {
+  schedule_.clear();
   if (threats.empty()) {
     last_.reset();
     return std::nullopt;
@@ -181,6 +182,7 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
   }
 
   std::optional<Intercept> best_first;
+  std::vector<ScheduledBall> best_schedule;
   int best_count = 0;
   std::vector<std::size_t> perm = order;
   std::sort(perm.begin(), perm.end());
@@ -189,6 +191,7 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
     double t = t_now;
     int count = 0;
     std::optional<Intercept> first;
+    std::vector<ScheduledBall> sequence;
     for (std::size_t k = 0; k < perm.size(); ++k) {
       const std::size_t i = perm[k];
       const std::optional<Intercept> x =
@@ -196,12 +199,14 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
       if (!x) continue;
       ++count;
       if (!first) first = x;
+      sequence.push_back(ScheduledBall{x->ball_id, x->t_ball, true});
       q = x->q_goal;
       t = x->t_ball + kContactClear;
     }
     if (count > best_count || (count == best_count && count > 0 && first->t_ball < best_first->t_ball)) {
       best_count = count;
       best_first = first;
+      best_schedule = std::move(sequence);
     }
   } while (perm.size() > 1 && std::next_permutation(perm.begin(), perm.end()));
 
@@ -228,6 +233,15 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
     if (held && held->in_time && !(chosen->t_ball < held->t_ball - config_.intercept.hold_time)) chosen = *held;
   }
   last_ = chosen;
+  if (chosen) {
+    // The held point may differ from the permutation's first; the order stands.
+    if (!best_schedule.empty() && best_schedule.front().ball_id == chosen->ball_id) {
+      schedule_ = std::move(best_schedule);
+      schedule_.front().t_ball = chosen->t_ball;
+    } else {
+      schedule_ = {ScheduledBall{chosen->ball_id, chosen->t_ball, chosen->in_time}};
+    }
+  }
   return chosen;
 }
 

@@ -26,6 +26,16 @@ constexpr double kAfterContact = 0.01;
 /// Seconds past its contact time that the paddle waits for a ball it lost sight of.
 constexpr double kLostHold = 0.1;
 
+/// Marks each track with its place in the schedule (TrackSummary::schedule_rank).
+void markSchedule(std::vector<TrackSummary>& tracks, const std::vector<ScheduledBall>& schedule) {
+  for (std::size_t k = 0; k < schedule.size(); ++k)
+    for (TrackSummary& s : tracks)
+      if (s.id == schedule[k].ball_id) {
+        s.schedule_rank = static_cast<int>(k) + 1;
+        s.t_meet = schedule[k].t_ball;
+      }
+}
+
 Plan planOf(const std::optional<Intercept>& x) {
   if (!x) return {};
   return Plan{PlanTarget{x->paddle, x->ball_id, x->t_ball}};
@@ -182,6 +192,7 @@ std::vector<TrackSummary> KalmanPlanner::tracks() const {
     }
     out.push_back(s);
   }
+  markSchedule(out, intercept_.schedule());
   return out;
 }
 
@@ -249,6 +260,7 @@ std::vector<TrackSummary> OraclePlanner::tracks() const {
     s.goal_line_y = b.path.goalLineY();
     out.push_back(s);
   }
+  markSchedule(out, intercept_.schedule());
   return out;
 }
 

@@ -55,6 +55,13 @@ struct Intercept {
   double slack() const { return t_ball - t_ready; }
 };
 
+/// One ball in the order the arm will meet them.
+struct ScheduledBall {
+  int ball_id = 0;
+  double t_ball = 0.0;  ///< Seconds (planner clock): when the ball reaches its planned point.
+  bool in_time = false; ///< Whether the arm gets there with the margin.
+};
+
 /// How to rank the points the arm reaches in time.
 enum class InterceptRule {
   EarliestBall, ///< The first the ball gets to (kalman: less prediction, more room to correct).
@@ -101,8 +108,16 @@ public:
   std::optional<Intercept> plan(std::span<const Threat> threats, const JointAngles& q_now, double t_now,
                                 InterceptRule rule, const JointAngles* w_now = nullptr);
 
+  /// The order of the last plan(): the balls met in time, first the one planned for now,
+  /// each from where the one before left the arm; with none in time, the least late one.
+  /// Empty with no threats or nothing in reach.
+  const std::vector<ScheduledBall>& schedule() const { return schedule_; }
+
   /// Forgets the last choice.
-  void reset() { last_.reset(); }
+  void reset() {
+    last_.reset();
+    schedule_.clear();
+  }
 
   /// Times the arm with `reach` from now on (the same arm, retimed for learnt servos), whose
   /// times have relative standard deviation `reach_sigma` (fraction; it widens the margin by
@@ -117,6 +132,7 @@ private:
   double reach_sigma_ = 0.0; ///< Fraction: relative standard deviation of reach times.
   double max_reach_ = 0.0; ///< Metres from the shoulder axis beyond which no ball centre is met.
   std::optional<Intercept> last_;
+  std::vector<ScheduledBall> schedule_;
 };
 
 } // namespace gk

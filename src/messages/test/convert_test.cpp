@@ -65,6 +65,8 @@ TEST(Messages, OtherTypesRoundTrip) {
   s.v = Vec2(-2.0, 0.1);
   s.decel = 0.3;
   s.goal_line_y = 0.05;
+  s.schedule_rank = 2;
+  s.t_meet = 3.4;
   w.balls.push_back(s);
   w.plan = plan;
   const auto wb = encodeWorld(w, 2);
@@ -73,6 +75,8 @@ TEST(Messages, OtherTypesRoundTrip) {
   ASSERT_EQ(wd.value->balls.size(), 1u);
   EXPECT_EQ(wd.value->balls[0].v, s.v);
   EXPECT_EQ(*wd.value->balls[0].goal_line_y, 0.05);
+  EXPECT_EQ(wd.value->balls[0].schedule_rank, 2);
+  EXPECT_EQ(wd.value->balls[0].t_meet, 3.4);
   EXPECT_EQ(wd.value->plan.target->paddle.theta, 0.3);
 
   ArmStatus a;

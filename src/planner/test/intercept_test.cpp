@@ -265,6 +265,21 @@ TEST(KalmanPlanner, LateFirstSightingIsStillMet) {
   EXPECT_LT((Line2{th.path.p0, th.path.direction()}).distance(face), 0.01);
 }
 
+// Two balls the arm can meet one after the other: the schedule lists both, the sooner
+// first, and the planner's tracks carry their ranks (the world state shows the order).
+TEST(InterceptPlanner, ScheduleListsTheBallsInOrder) {
+  InterceptPlanner ip(blockConfig(), reach());
+  const std::vector<Threat> threats{shot(1, 2.0, 0.4, 0.08, 1.5), shot(2, 1.2, -0.3, -0.08, 1.5)};
+  const std::optional<Intercept> x = ip.plan(threats, JointAngles{}, 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  ASSERT_EQ(ip.schedule().size(), 2u);
+  EXPECT_EQ(ip.schedule()[0].ball_id, x->ball_id);
+  EXPECT_EQ(ip.schedule()[0].ball_id, 2) << "the nearer ball is met first";
+  EXPECT_LT(ip.schedule()[0].t_ball, ip.schedule()[1].t_ball);
+  ip.plan({}, JointAngles{}, 0.1, InterceptRule::EarliestBall);
+  EXPECT_TRUE(ip.schedule().empty());
+}
+
 // The oracle plans at the release from the truth alone, before any frame.
 TEST(OraclePlanner, PlansFromTheTruth) {
   OraclePlanner oracle(blockConfig(), ArmConfig{}, reach());
