@@ -154,14 +154,17 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
   out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", kLabel, speed(0), speed(1),
                      speed(2), speed(3));
   out += "goal-line crossing error, mm (balls that reached the line, both predicting)\n";
-  out += "before crossing   balls   seed rms  median    kalman rms  median   kalman/seed (rms)\n";
+  // The RMS is ruled by a few balls whose short track points nearly along the line (a
+  // 1 m miss or two); the median and the 90th percentile show the typical ball and the tail.
+  out += "before crossing   balls   seed rms  median     p90    kalman rms  median     p90   kalman/seed (rms)\n";
   std::array<ErrorStats, 3> es;
   std::array<ErrorStats, 3> ek;
   for (std::size_t h = 0; h < kHorizonsMs.size(); ++h) {
     es[h] = stats(err_seed[h]);
     ek[h] = stats(err_kalman[h]);
-    out += fmt::format("{:>6} ms       {:>7}   {:>8.1f} {:>7.1f}    {:>10.1f} {:>7.1f}   {:>17}\n", kHorizonsMs[h],
-                       es[h].n, es[h].rms_mm, es[h].median_mm, ek[h].rms_mm, ek[h].median_mm,
+    out += fmt::format("{:>6} ms       {:>7}   {:>8.1f} {:>7.1f} {:>7.1f}    {:>10.1f} {:>7.1f} {:>7.1f}   {:>17}\n",
+                       kHorizonsMs[h], es[h].n, es[h].rms_mm, es[h].median_mm, es[h].p90_mm, ek[h].rms_mm,
+                       ek[h].median_mm, ek[h].p90_mm,
                        es[h].rms_mm > 0.0 ? fmt::format("{:.2f}", ek[h].rms_mm / es[h].rms_mm) : "-");
   }
   std::fputs(out.c_str(), stdout);
@@ -205,6 +208,8 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     j += fmt::format("  \"prediction_error_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, rms), errors(ek, rms));
     j += fmt::format("  \"prediction_median_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, median),
                      errors(ek, median));
+    const auto p90 = [](const ErrorStats& e) { return e.p90_mm; };
+    j += fmt::format("  \"prediction_p90_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, p90), errors(ek, p90));
     j += fmt::format("  \"prediction_balls\": {}\n", errors(es, count));
     j += "}\n";
     return writeTextFile(options.json_path, j);
