@@ -13,6 +13,8 @@ constexpr double kStill = 1e-6; // m/s: below this the ball has no direction to 
 
 using Mat5 = BallFilter::Covariance;
 
+constexpr double kNisCap = 9.21; // chi-square(2) 99 % point
+
 } // namespace
 
 BallFilter BallFilter::fromTwo(const FilterConfig& config, double t1, const Vec2& p1, const Mat2& R1, double t2,
@@ -152,7 +154,10 @@ void BallFilter::update(const Vec2& z, const Mat2& R) {
     const Vec2 nu = z - x.head<2>();
     const Mat2 S = P.topLeftCorner<2, 2>() + R;
     const Mat2 S_inv = S.inverse();
-    log_like[m] = -0.5 * nu.dot(S_inv * nu) - 0.5 * std::log(std::max(S.determinant(), 1e-300));
+    // The NIS capped at its 99 % point (9.21 for 2 dof): one outlying detection (mixed
+    // depth at an edge, a blur-shifted centre) is unlikely under both models alike and
+    // must not hand the ball to the manoeuvring one; a run of them still does.
+    log_like[m] = -0.5 * std::min(nu.dot(S_inv * nu), kNisCap) - 0.5 * std::log(std::max(S.determinant(), 1e-300));
     // K = P H^T S^-1 with H = [I 0 0].
     const Eigen::Matrix<double, 5, 2> K = P.leftCols<2>() * S_inv;
     x += K * nu;

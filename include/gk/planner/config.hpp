@@ -56,7 +56,10 @@ struct FilterConfig {
   double min_noise_scale = 0.01;
   /// m^2/s^3: white acceleration noise of the second, manoeuvring motion model (an
   /// interacting multiple model with the rolling one): a ball hit, bounced, spun or still
-  /// sliding changes its velocity by about 0.5 m/s within 0.1 s, q = 0.5^2 / 0.1. 0 runs
+  /// sliding changes its velocity by about 0.5 m/s within 0.1 s, q = 0.5^2 / 0.1. It costs
+  /// the simulated D435 some goal-line accuracy (median 200 ms error 7.4 mm against 5.4
+  /// with the rolling model alone) and wins on the billiard, table-tennis and puck
+  /// recordings (docs/planner.md); 0.5 split the difference but split tracks too. 0 runs
   /// the rolling model alone.
   double manoeuvre_accel_noise = 2.5;
   /// m^2/s^5: the manoeuvring model's deceleration random walk. As the rolling model's:
