@@ -195,15 +195,12 @@ TEST(Rebound, Directions) {
   EXPECT_EQ(reboundDirection(c, p, Vec2(2.0, 0.5)).norm(), 0.0);
 }
 
-// The kalman planner, fed a ball's detections, sends the paddle across its path in time;
-// with nothing threatening it sends the ready pose.
-TEST(KalmanPlanner, PlansAnInterceptThenReady) {
-  PlannerConfig cfg;
-  KalmanPlanner planner(cfg, ArmConfig{}, reach());
-  const Threat th = shot(1, 2.0, 0.2, 0.05, 2.5);
-  Plan plan;
+/// Feeds the planner the threat's exact detections at 60 fps, frames k0 to k1 - 1, each
+/// arriving 40 ms after its exposure; the last plan.
+Plan feed(KalmanPlanner& planner, const Threat& th, int k0, int k1) {
   constexpr double kDt = 1.0 / 60.0;
-  for (int k = 0; k < 20; ++k) {
+  Plan plan;
+  for (int k = k0; k < k1; ++k) {
     const double t = k * kDt;
     Detection d;
     d.color = BallColor::Green;
@@ -211,6 +208,17 @@ TEST(KalmanPlanner, PlansAnInterceptThenReady) {
     d.cov_W = Mat3::Identity() * 1e-6;
     plan = planner.update(test::frame(t, {d}), t + 0.04);
   }
+  return plan;
+}
+
+// The kalman planner, fed a ball's detections, sends the paddle across its path in time;
+// with nothing threatening it sends the ready pose.
+TEST(KalmanPlanner, PlansAnInterceptThenReady) {
+  PlannerConfig cfg;
+  KalmanPlanner planner(cfg, ArmConfig{}, reach());
+  const Threat th = shot(1, 2.0, 0.2, 0.05, 2.5);
+  constexpr double kDt = 1.0 / 60.0;
+  Plan plan = feed(planner, th, 0, 20);
   ASSERT_TRUE(plan.target);
   EXPECT_NE(plan.target->ball_id, 0);
   // The paddle's face line passes within a centimetre of the ball's path.
@@ -249,16 +257,7 @@ TEST(KalmanPlanner, BallAtRestIsNoThreat) {
 TEST(KalmanPlanner, LateFirstSightingIsStillMet) {
   KalmanPlanner planner(PlannerConfig{}, ArmConfig{}, reach());
   const Threat th = shot(1, 2.0, 0.1, 0.03, 3.0);
-  Plan plan;
-  constexpr double kDt = 1.0 / 60.0;
-  for (int k = 12; k < 24; ++k) {
-    const double t = k * kDt;
-    Detection d;
-    d.color = BallColor::Green;
-    d.p_W = Vec3(th.path.position(t).x(), th.path.position(t).y(), 0.021);
-    d.cov_W = Mat3::Identity() * 1e-6;
-    plan = planner.update(test::frame(t, {d}), t + 0.04);
-  }
+  const Plan plan = feed(planner, th, 12, 24);
   ASSERT_TRUE(plan.target);
   EXPECT_EQ(plan.target->ball_id, 1);
   const Vec2 face = plan.target->paddle.p + unitVector(plan.target->paddle.theta) * PlannerConfig{}.intercept.ball_radius;
