@@ -107,7 +107,7 @@ int runBenchDetectionModel(const BenchDetectionModelOptions& options) {
       RgbdCamera rgbd(config.camera, config.vision, config.sim, Rng::stream(o.seed, 1));
       rendered = measureDetections(config, rgbd, o);
     }
-    DetectionCamera detections(config.camera, config.vision, config.sim.camera_model, Rng::stream(o.seed, 2));
+    DetectionCamera detections(config.camera, config.vision, config.sim, Rng::stream(o.seed, 2));
     model = measureDetections(config, detections, o);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
@@ -121,6 +121,11 @@ int runBenchDetectionModel(const BenchDetectionModelOptions& options) {
       "bench detection-model: preset {}, seed {}, {} sequences of {} frames per (range, speed) cell, 3 balls a "
       "frame\n",
       choiceName(kSimPresetChoices, config.sim.preset), o.seed, o.sequences_per_cell, o.frames_per_sequence);
+  out += fmt::format("colour exposed {:+.2f} ms after depth this run (both sensors; the model's blur time {:.2f} ms)\n",
+                     1e3 * colourTimeOffset(config.sim),
+                     config.sim.camera_model.blur_exposure > 0.0
+                         ? 1e3 * (config.sim.camera_model.blur_exposure + std::abs(colourTimeOffset(config.sim)))
+                         : 0.0);
   out += "centre errors in mm, camera frame: rng along the line of sight (+ farther), alg along the ball's image\n"
          "motion (+ ahead), acr across both; NIS/3 = mean e' C^-1 e / 3 of the reported covariance C (1 = honest);\n"
          "lag1 = correlation of a ball's misses in consecutive frames\n\n";

@@ -138,7 +138,7 @@ ShotResult SimServer::runShot(int index, double lead, const std::atomic<bool>& s
     // Seen from where the camera truly is (sim.model_error); reported in its configured pose.
     const CameraConfig& truth = runner_.plant().cameras[k];
     if (c.sim.sensor == SensorKind::Rgbd) cam.renderer = std::make_unique<D435Renderer>(truth, c.sim);
-    else cam.model = std::make_unique<DetectionCamera>(*cam.config, c.vision, c.sim.camera_model, cam.rng, &truth);
+    else cam.model = std::make_unique<DetectionCamera>(*cam.config, c.vision, c.sim, cam.rng, &truth);
     cameras.push_back(std::move(cam));
   }
   // What is on its way out, by delivery time (shot clock), camera and frame number.

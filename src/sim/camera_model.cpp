@@ -67,7 +67,25 @@ DetectionCamera::DetectionCamera(const CameraConfig& camera, const VisionConfig&
                                  const CameraModelConfig& model, Rng rng, const CameraConfig* true_camera)
     : camera_(camera), true_camera_(true_camera ? *true_camera : camera), vision_(vision), model_(model),
       X_WC_(camera.X_WC()), X_WC_true_(true_camera_.X_WC()), X_CW_true_(X_WC_true_.inverse()),
-      X_color_W_true_(true_camera_.X_W_color().inverse()), rng_(rng) {}
+      X_color_W_true_(true_camera_.X_W_color().inverse()), blur_time_(model.blur_exposure), rng_(rng) {}
+
+DetectionCamera::DetectionCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng,
+                                 const CameraConfig* true_camera)
+    : DetectionCamera(camera, vision, sim.camera_model, rng, true_camera) {
+  // The offset smears a moving ball's colour mask against its depth points as a longer
+  // exposure does (docs/physics.md); the blur misses are off where blur_exposure is 0.
+  if (model_.blur_exposure > 0.0) blur_time_ = model_.blur_exposure + std::abs(colourTimeOffset(sim));
+}
+
+double colourTimeOffset(const SimConfig& sim) {
+  const RenderConfig& cfg = sim.render;
+  double offset = cfg.color_time_offset;
+  if (cfg.color_time_offset_spread > 0.0) {
+    Rng sync_rng = Rng::stream(static_cast<std::uint64_t>(sim.seed), 0x434F4C4F52535943ull);
+    offset += cfg.color_time_offset_spread * sync_rng.uniform(-1.0, 1.0);
+  }
+  return offset;
+}
 
 double DetectionCamera::visibleFraction(const Scene& scene, std::size_t index) const {
   const std::vector<BallState>& balls = *scene.balls;
@@ -118,7 +136,10 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     // Depth pixels the visible part of the ball covers.
     const double r_px = camera_.depth.fx * R / c_C.z();
     const double depth_pixels = kPi * r_px * r_px * visible;
-    if (depth_pixels < model_.min_depth_pixels) continue;
+    // A hard reach (ideal), or a soft one: the rendered detector's blob and sphere fit fail
+    // more often as the ball's pixels get fewer (holes, edge pixels, morphology), drawn below.
+    const double pixels_width = model_.min_depth_pixels_width;
+    if (pixels_width <= 0.0 && depth_pixels < model_.min_depth_pixels) continue;
     // Misses as a two-state Markov chain whose long-run rate is miss_probability and whose
     // lag-1 correlation is miss_correlation: after a miss, the next frame misses with
     // m + rho (1 - m), after a detection with m (1 - rho). rho = 0: independent misses.
@@ -132,8 +153,8 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     in_view.emplace(balls[i].id, missed);
     // Exposure blur: a ball smeared over more pixels is missed more often (logistic in the
     // blur's length in depth pixels), in bursts of its own chain. Off: no draw at all.
-    if (model_.blur_exposure > 0.0 && model_.miss_blur_half_px > 0.0) {
-      const double blur_px = balls[i].v.norm() * model_.blur_exposure * camera_.depth.fx / c_C.z();
+    if (blur_time_ > 0.0 && model_.miss_blur_half_px > 0.0) {
+      const double blur_px = balls[i].v.norm() * blur_time_ * camera_.depth.fx / c_C.z();
       const double mb = 1.0 / (1.0 + std::exp(-(blur_px - model_.miss_blur_half_px) / model_.miss_blur_width_px));
       const double rb = model_.miss_blur_correlation;
       const auto last_blur = blur_missed_.find(balls[i].id);
@@ -142,6 +163,10 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
       const bool blur_missed = rng_.bernoulli(p_blur);
       blur_in_view.emplace(balls[i].id, blur_missed);
       missed = missed || blur_missed;
+    }
+    if (pixels_width > 0.0) {
+      const double p_seen = 1.0 / (1.0 + std::exp(-(depth_pixels - model_.min_depth_pixels) / pixels_width));
+      missed = !rng_.bernoulli(p_seen) || missed;
     }
     if (missed) continue;
     const Vec3 ray = c_C.normalized();

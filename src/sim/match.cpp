@@ -51,7 +51,7 @@ std::vector<CameraSlot> makeCameras(const Config& c, const TruePlant& plant, int
     slot.pipeline.emplace(c.sim.timing, cam.latency, shotRng(c.sim.seed, shot, ShotStream::FirstPipeline, k));
     switch (c.sim.sensor) {
     case SensorKind::Detections:
-      slot.camera = std::make_unique<DetectionCamera>(cam, c.vision, c.sim.camera_model, rng, &plant.cameras[k]);
+      slot.camera = std::make_unique<DetectionCamera>(cam, c.vision, c.sim, rng, &plant.cameras[k]);
       break;
     case SensorKind::Rgbd:
       slot.camera = std::make_unique<RgbdCamera>(cam, c.vision, c.sim, rng, &plant.cameras[k]);

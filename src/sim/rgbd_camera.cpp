@@ -312,11 +312,7 @@ struct D435Renderer::Impl {
       run_gain = {g * wb_b, g, g * wb_r};
     }
     drift_on = cfg.gain_drift > 0.0 || cfg.white_balance_drift > 0.0;
-    color_offset = cfg.color_time_offset;
-    if (cfg.color_time_offset_spread > 0.0) {
-      Rng sync_rng = Rng::stream(seed, 0x434F4C4F52535943ull);
-      color_offset += cfg.color_time_offset_spread * sync_rng.uniform(-1.0, 1.0);
-    }
+    color_offset = colourTimeOffset(sim);
     makeDistractors(seed);
   }
 

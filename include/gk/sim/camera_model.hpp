@@ -29,6 +29,12 @@ public:
   virtual DetectionFrame capture(const Scene& scene, double t_exposure, std::int64_t frame_number) = 0;
 };
 
+/// Seconds: the run's colour mid-exposure minus depth mid-exposure, sim.render.color_time_offset
+/// plus sim.render.color_time_offset_spread * U(-1, 1) from its own stream of sim.seed (no
+/// draw where the spread is 0). The rendered D435 and the detection model both take it from
+/// here, so that both sensors meet the same camera in a run.
+double colourTimeOffset(const SimConfig& sim);
+
 /// Reports each ball centre the real detector would find: inside the colour image,
 /// within the depth range and the volume mask, not hidden behind another ball or the
 /// arm, with D435 range noise (Intel's RMS model), lateral pixel noise and misses, random
@@ -39,6 +45,12 @@ public:
   /// `true_camera`, where given, is where it truly is (sim.model_error), the pose the scene
   /// is seen from. Without it the two are the same.
   DetectionCamera(const CameraConfig& camera, const VisionConfig& vision, const CameraModelConfig& model, Rng rng,
+                  const CameraConfig* true_camera = nullptr);
+  /// The same with the run's colour-depth offset followed: `sim`'s camera model, and its
+  /// sim.render.color_time_offset (+ the per-run spread drawn from sim.seed, the renderer's
+  /// draw: colourTimeOffset) lengthening the blur time, as the rendered detector's colour mask
+  /// is smeared against its depth points by it. Every simulated match uses this one.
+  DetectionCamera(const CameraConfig& camera, const VisionConfig& vision, const SimConfig& sim, Rng rng,
                   const CameraConfig* true_camera = nullptr);
 
   const CameraConfig& config() const override { return camera_; }
@@ -57,6 +69,8 @@ private:
   Iso3 X_WC_true_;
   Iso3 X_CW_true_;
   Iso3 X_color_W_true_;
+  /// Seconds: the blur time, camera_model.blur_exposure plus |the run's colour-depth offset|.
+  double blur_time_ = 0.0;
   Rng rng_;
   std::map<int, bool> missed_;       ///< By ball id: whether the last frame missed it (bursts of misses).
   std::map<int, bool> blur_missed_;  ///< By ball id: whether blur made the last frame miss it.

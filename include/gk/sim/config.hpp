@@ -131,6 +131,11 @@ struct CameraModelConfig {
   /// fit need them): with 25 the reach is about 2.9 m, between the rendered detector's
   /// last detection (2.5 m) and its first miss (3.1 m).
   double min_depth_pixels = 25.0;
+  /// Depth pixels: 0 = min_depth_pixels is a hard reach (ideal); else a ball covering N depth
+  /// pixels is found with probability 1 / (1 + exp(-(N - min_depth_pixels) / this)) each frame,
+  /// the rendered detector's recall falling off beyond 2 m as a ball's pixels get few (holes,
+  /// edge pixels, the blob's morphology) [realistic: fitted, docs/physics.md].
+  double min_depth_pixels_width = 0.0;
   /// The keys from here on default to off (the ideal camera above); the realistic and hard
   /// presets set the values fitted to the rendered D435 + detector, in brackets
   /// (`goalkeeper bench detection-model`, docs/physics.md).
@@ -168,6 +173,8 @@ struct CameraModelConfig {
     v.value("depth_noise_scale", depth_noise_scale, Range{0.0, 100.0},
             "range noise = this * depth RMS / sqrt(depth pixels on the ball)");
     v.value("min_depth_pixels", min_depth_pixels, Range{0.0, 100000.0}, "depth pixels a ball must cover to be detected");
+    v.value("min_depth_pixels_width", min_depth_pixels_width, Range{0.0, 1000.0},
+            "depth pixels, scale of a soft reach (logistic about min_depth_pixels); 0 = hard reach");
     v.value("lateral_noise_px", lateral_noise_px, Range{0.0, 100.0}, "pixels, centre noise across the image");
     v.value("occlusion_fraction", occlusion_fraction, Range{0.0, 1.0}, "hidden fraction above which a ball is not seen");
     v.value("depth_subpixel_slope", depth_subpixel_slope, Range{0.0, 1.0},

@@ -41,6 +41,7 @@ inline constexpr std::string_view kRealisticColour[] = {
     "sim.render.gain_drift=0.02",
     "sim.render.white_balance_drift=0.01",
     "sim.render.drift_time=2.0",
+    // Drawn per run from sim.seed; the detection model draws the same (colourTimeOffset).
     "sim.render.color_time_offset_spread=0.0083",
     "sim.render.unpaired_probability=0.005",
 };
@@ -58,10 +59,9 @@ inline constexpr std::string_view kHardColour[] = {
     "sim.render.gain_drift=0.04",
     "sim.render.white_balance_drift=0.02",
     "sim.render.drift_time=1.0",
-    "sim.render.color_time_offset=0.0083",
     // The offset smears a moving ball's colour against its depth as blur does: the detection
-    // model's blur time is the depth exposure plus it (docs/physics.md).
-    "sim.camera_model.blur_exposure=0.01475",
+    // model's blur time is blur_exposure (the depth exposure) plus it (docs/physics.md).
+    "sim.render.color_time_offset=0.0083",
     "sim.render.unpaired_probability=0.02",
 };
 
@@ -75,6 +75,9 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     "sim.camera_model.depth_subpixel_slope=0.049",
     "sim.camera_model.depth_noise_correlation_px=3.2",
     "sim.camera_model.range_reject=0.045",
+    // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).
+    "sim.camera_model.min_depth_pixels=38",
+    "sim.camera_model.min_depth_pixels_width=3",
     "sim.camera_model.lateral_noise_px=0.0",
     "sim.camera_model.lateral_depth_fraction=0.7",
     "sim.camera_model.blur_exposure=0.00645",

@@ -40,7 +40,7 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
   const DetectionStatsOptions o = coarseBins();
   RgbdCamera rgbd(config.camera, config.vision, config.sim, Rng::stream(o.seed, 1));
   const DetectionStats rendered = measureDetections(config, rgbd, o);
-  DetectionCamera model_camera(config.camera, config.vision, config.sim.camera_model, Rng::stream(o.seed, 2));
+  DetectionCamera model_camera(config.camera, config.vision, config.sim, Rng::stream(o.seed, 2));
   const DetectionStats model = measureDetections(config, model_camera, o);
   ASSERT_EQ(rendered.bins.size(), model.bins.size());
   for (std::size_t i = 0; i < model.bins.size(); ++i) {
@@ -59,7 +59,7 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
     // the rendered detector far fast balls; the model's blur does not follow the offset).
     const double d_recall = m.recall() - r.recall();
     EXPECT_GE(d_recall, fast ? -0.12 : -0.08);
-    EXPECT_LE(d_recall, far ? (fast ? 0.40 : 0.14) : (fast ? 0.12 : 0.08));
+    EXPECT_LE(d_recall, far ? (fast ? 0.32 : 0.14) : (fast ? 0.12 : 0.08));
     // Centre RMS within 30 % along the line of sight and across it; 40 % for 4-6 m/s, where
     // the rendered detector's centre also moves with the blur (docs/physics.md).
     const double tol = fast ? 0.4 : 0.3;
@@ -74,7 +74,7 @@ TEST(DetectionModelFit, Deterministic) {
   DetectionStatsOptions o = coarseBins();
   o.sequences_per_cell = 3;
   const auto run = [&] {
-    DetectionCamera camera(config.camera, config.vision, config.sim.camera_model, Rng::stream(o.seed, 2));
+    DetectionCamera camera(config.camera, config.vision, config.sim, Rng::stream(o.seed, 2));
     return measureDetections(config, camera, o);
   };
   const DetectionStats a = run();
