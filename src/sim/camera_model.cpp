@@ -1,5 +1,6 @@
 #include "gk/sim/camera_model.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -74,7 +75,11 @@ DetectionCamera::DetectionCamera(const CameraConfig& camera, const VisionConfig&
     : DetectionCamera(camera, vision, sim.camera_model, rng, true_camera) {
   // The offset smears a moving ball's colour mask against its depth points as a longer
   // exposure does (docs/physics.md); the blur misses are off where blur_exposure is 0.
-  if (model_.blur_exposure > 0.0) blur_time_ = model_.blur_exposure + std::abs(colourTimeOffset(sim));
+  if (model_.blur_exposure > 0.0) {
+    color_offset_ = colourTimeOffset(sim);
+    color_readout_ = sim.render.color_readout;
+    blur_time_ = model_.blur_exposure + std::abs(color_offset_);
+  }
 }
 
 double colourTimeOffset(const SimConfig& sim) {
@@ -154,7 +159,17 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     // Exposure blur: a ball smeared over more pixels is missed more often (logistic in the
     // blur's length in depth pixels), in bursts of its own chain. Off: no draw at all.
     if (blur_time_ > 0.0 && model_.miss_blur_half_px > 0.0) {
-      const double blur_px = balls[i].v.norm() * blur_time_ * camera_.depth.fx / c_C.z();
+      // The colour row's instant against depth's is the rolling shutter's (centred on the
+      // frame, top rows first) plus the run's offset; blur_exposure was fitted with the
+      // rolling shutter alone, so the offset adds what it changes of that lag: a ball low in
+      // the image (near) lags more when colour is late, one high in it (far) when early.
+      double blur_time = blur_time_;
+      if (color_readout_ > 0.0 && color_offset_ != 0.0) {
+        const double v = true_camera_.color.project(X_color_W_true_ * c_W).y();
+        const double row = color_readout_ * (v / (true_camera_.color.height - 1.0) - 0.5);
+        blur_time = std::max(0.0, model_.blur_exposure + std::abs(color_offset_ + row) - std::abs(row));
+      }
+      const double blur_px = balls[i].v.norm() * blur_time * camera_.depth.fx / c_C.z();
       const double mb = 1.0 / (1.0 + std::exp(-(blur_px - model_.miss_blur_half_px) / model_.miss_blur_width_px));
       const double rb = model_.miss_blur_correlation;
       const auto last_blur = blur_missed_.find(balls[i].id);

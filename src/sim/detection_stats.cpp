@@ -155,7 +155,9 @@ DetectionStats measureDetections(const Config& config, SimCamera& camera, const 
         const double s_hi = options.speed_edges[sb + 1];
         const double speed = s_hi <= 0.0 ? 0.0 : rng.uniform(s_lo, s_hi);
         Placed p;
-        p.ball = place(config, kColors[j], range, speed, rng, options.heading_spread);
+        // The colours take turns by sequence: with a cell count divisible by 3 a fixed colour per
+        // slot would tie each cell (e.g. every fast ball) to one colour.
+        p.ball = place(config, kColors[(j + q) % 3], range, speed, rng, options.heading_spread);
         p.ball.id = static_cast<int>(3 * q + j + 1);
         p.speed_bin = sb;
         placed.push_back(p);

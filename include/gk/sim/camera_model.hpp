@@ -71,6 +71,8 @@ private:
   Iso3 X_color_W_true_;
   /// Seconds: the blur time, camera_model.blur_exposure plus |the run's colour-depth offset|.
   double blur_time_ = 0.0;
+  double color_offset_ = 0.0;   ///< Seconds, the run's colour minus depth mid-exposure.
+  double color_readout_ = 0.0;  ///< Seconds, the colour rolling shutter's readout (sim.render.color_readout).
   Rng rng_;
   std::map<int, bool> missed_;       ///< By ball id: whether the last frame missed it (bursts of misses).
   std::map<int, bool> blur_missed_;  ///< By ball id: whether blur made the last frame miss it.
