@@ -120,6 +120,51 @@ TEST(DetectionCamera, TooFewDepthPixels) {
   EXPECT_TRUE(cam.capture(Scene{&far_ball, {}, 0.02135}, 0.0, 0).balls.empty());
 }
 
+// A soft reach: a ball covering exactly min_depth_pixels is found in half the frames, one
+// covering many more in every frame.
+TEST(DetectionCamera, SoftReachIsALogisticInDepthPixels) {
+  const CameraConfig c;
+  const double R = 0.02135;
+  const Vec3 c_C = c.X_WC().inverse() * Vec3(2.2, 0.0, R);
+  const double r_px = c.depth.fx * R / c_C.z();
+  CameraModelConfig m;
+  m.miss_probability = 0.0;
+  m.min_depth_pixels = kPi * r_px * r_px;
+  m.min_depth_pixels_width = 3.0;
+  DetectionCamera cam(c, VisionConfig{}, m, Rng(11));
+  std::vector<BallState> at_half{ballAt(2.2, 0.0)}, near_ball{ballAt(1.0, 0.0)};
+  int seen = 0, seen_near = 0;
+  for (int i = 0; i < 4000; ++i) {
+    seen += static_cast<int>(cam.capture(Scene{&at_half, {}, R}, 0.0, i).balls.size());
+    seen_near += static_cast<int>(cam.capture(Scene{&near_ball, {}, R}, 0.0, i).balls.size());
+  }
+  EXPECT_NEAR(seen / 4000.0, 0.5, 0.03);
+  EXPECT_EQ(seen_near, 4000);
+}
+
+// With the blur misses on, the run's colour-depth offset lengthens the blur: a fast ball low
+// in the image (near) is missed more when colour is exposed after depth than without offset.
+TEST(DetectionCamera, ColourOffsetAddsBlurMisses) {
+  SimConfig sim;
+  sim.camera_model.miss_probability = 0.0;
+  sim.camera_model.blur_exposure = 0.00645;
+  sim.camera_model.miss_blur_half_px = 26.0;
+  sim.camera_model.miss_blur_width_px = 4.0;
+  sim.render.color_readout = 0.015;
+  BallState b = ballAt(0.6, 0.0);
+  b.v = {-4.0, 0.0};
+  std::vector<BallState> balls{b};
+  const auto seen = [&](double offset) {
+    sim.render.color_time_offset = offset;
+    DetectionCamera cam(CameraConfig{}, VisionConfig{}, sim, Rng(12));
+    int n = 0;
+    for (int i = 0; i < 2000; ++i) n += static_cast<int>(cam.capture(Scene{&balls, {}, 0.02135}, 0.0, i).balls.size());
+    return n;
+  };
+  const int none = seen(0.0), late = seen(0.0083);
+  EXPECT_LT(late, none - 200);
+}
+
 // Balls are missed at the configured rate.
 TEST(DetectionCamera, MissProbability) {
   CameraModelConfig m;

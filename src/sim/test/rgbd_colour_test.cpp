@@ -254,6 +254,34 @@ TEST(D435RendererColour, UnpairedFramesAtTheConfiguredRate) {
   EXPECT_NEAR(unpaired, 0.1 * n, 4.0 * sd);
 }
 
+// The per-run colour-depth offset is drawn once from sim.seed (colourTimeOffset), the same
+// for the renderer and the detection-level model: within the spread, fixed by the seed.
+TEST(D435RendererColour, RunOffsetIsTheSeedsAndSharedWithTheModel) {
+  CameraConfig cam;
+  cam.color = Intrinsics{64, 48, 61.3, 61.3, 32.0, 24.0};
+  cam.depth = Intrinsics{64, 48, 39.0, 39.0, 32.0, 24.0};
+  SimConfig sim = quietSim();
+  sim.render.color_time_offset_spread = 0.0083;
+  const std::vector<BallState> none;
+  std::vector<double> offsets;
+  for (const int seed : {1, 2, 3}) {
+    sim.seed = seed;
+    D435Renderer r(cam, sim);
+    Rng rng(4);
+    RgbdFrame f;
+    r.render(sceneOf(none), 0.0, 0, rng, f);
+    EXPECT_DOUBLE_EQ(r.lastColorShift(), colourTimeOffset(sim));
+    EXPECT_DOUBLE_EQ(colourTimeOffset(sim), colourTimeOffset(sim));
+    EXPECT_LE(std::abs(colourTimeOffset(sim)), 0.0083);
+    offsets.push_back(colourTimeOffset(sim));
+  }
+  EXPECT_NE(offsets[0], offsets[1]);
+  EXPECT_NE(offsets[1], offsets[2]);
+  sim.render.color_time_offset_spread = 0.0;
+  sim.render.color_time_offset = 0.0083;
+  EXPECT_DOUBLE_EQ(colourTimeOffset(sim), 0.0083);
+}
+
 // An unpaired frame's colour shows a moving ball one frame period back along its path.
 TEST(D435RendererColour, UnpairedFrameShowsTheBallOnePeriodEarlier) {
   const CameraConfig cam;
