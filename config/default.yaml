@@ -317,6 +317,7 @@ sim:
     depth_noise_scale: 5.0  # range noise = this * depth RMS / sqrt(depth pixels on the ball)
     min_depth_pixels: 25.0  # depth pixels a ball must cover to be detected
     min_depth_pixels_width: 0.0  # depth pixels, scale of a soft reach (logistic about min_depth_pixels); 0 = hard reach
+    reach_blur_time: 0.0  # s, the soft reach counts N * 2R / (2R + speed * this) pixels; 0 = off
     lateral_noise_px: 0.5  # pixels, centre noise across the image
     occlusion_fraction: 0.5  # hidden fraction above which a ball is not seen
     depth_subpixel_slope: 0.0  # px of disparity RMS per m beyond depth_subpixel_knee in the range noise; 0 = camera.subpixel

@@ -180,7 +180,10 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
       missed = missed || blur_missed;
     }
     if (pixels_width > 0.0) {
-      const double p_seen = 1.0 / (1.0 + std::exp(-(depth_pixels - model_.min_depth_pixels) / pixels_width));
+      // A moving ball's colour is smeared over its track: of the pixels its depth covers, those
+      // its colour keeps are fewer, as 2R / (2R + speed * reach_blur_time) [fitted].
+      const double kept = 2.0 * R / (2.0 * R + balls[i].v.norm() * model_.reach_blur_time);
+      const double p_seen = 1.0 / (1.0 + std::exp(-(depth_pixels * kept - model_.min_depth_pixels) / pixels_width));
       missed = !rng_.bernoulli(p_seen) || missed;
     }
     if (missed) continue;

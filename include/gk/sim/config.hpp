@@ -136,6 +136,10 @@ struct CameraModelConfig {
   /// the rendered detector's recall falling off beyond 2 m as a ball's pixels get few (holes,
   /// edge pixels, the blob's morphology) [realistic: fitted, docs/physics.md].
   double min_depth_pixels_width = 0.0;
+  /// Seconds: with the soft reach, a ball moving at speed v counts as N * 2R / (2R + v * this)
+  /// pixels (its colour smeared along its track keeps fewer of its depth pixels in the blob)
+  /// [realistic: fitted, docs/physics.md]. 0 = speed does not shorten the reach.
+  double reach_blur_time = 0.0;
   /// The keys from here on default to off (the ideal camera above); the realistic and hard
   /// presets set the values fitted to the rendered D435 + detector, in brackets
   /// (`goalkeeper bench detection-model`, docs/physics.md).
@@ -175,6 +179,8 @@ struct CameraModelConfig {
     v.value("min_depth_pixels", min_depth_pixels, Range{0.0, 100000.0}, "depth pixels a ball must cover to be detected");
     v.value("min_depth_pixels_width", min_depth_pixels_width, Range{0.0, 1000.0},
             "depth pixels, scale of a soft reach (logistic about min_depth_pixels); 0 = hard reach");
+    v.value("reach_blur_time", reach_blur_time, Range{0.0, 0.1},
+            "s, the soft reach counts N * 2R / (2R + speed * this) pixels; 0 = off");
     v.value("lateral_noise_px", lateral_noise_px, Range{0.0, 100.0}, "pixels, centre noise across the image");
     v.value("occlusion_fraction", occlusion_fraction, Range{0.0, 1.0}, "hidden fraction above which a ball is not seen");
     v.value("depth_subpixel_slope", depth_subpixel_slope, Range{0.0, 1.0},

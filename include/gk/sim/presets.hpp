@@ -78,6 +78,8 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).
     "sim.camera_model.min_depth_pixels=38",
     "sim.camera_model.min_depth_pixels_width=3",
+    // Recall of the 2-6 m/s balls at 2-2.5 m, where blur misses (in pixels) are few: 1 ms.
+    "sim.camera_model.reach_blur_time=0.001",
     "sim.camera_model.lateral_noise_px=0.0",
     "sim.camera_model.lateral_depth_fraction=0.7",
     "sim.camera_model.blur_exposure=0.00645",

@@ -53,9 +53,7 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
     const bool far = r.range_min >= 2.0;
     // Recall: 8 points; 12 for 4-6 m/s, whose blur misses come in whole sequences (lag-1
     // 0.4-0.6), so that ~50 sequences give each sensor a standard error of ~5 points. Beyond
-    // 2 m 14 points, and 32 for fast balls: the rendered detector loses more of them than of
-    // balls at rest there, which the model's blur (in pixels, shrinking with range) does not
-    // follow (docs/physics.md; +9 points on this seed, bench up to +12).
+    // 2 m 14 points, and 32 for fast balls (docs/physics.md, known gaps).
     const double d_recall = m.recall() - r.recall();
     EXPECT_GE(d_recall, fast ? -0.12 : -0.08);
     EXPECT_LE(d_recall, far ? (fast ? 0.32 : 0.14) : (fast ? 0.12 : 0.08));
