@@ -93,6 +93,8 @@ TEST(DetectionModelFit, IdealTermsAreOff) {
   EXPECT_EQ(ideal.lateral_depth_fraction, 0.0);
   EXPECT_EQ(ideal.blur_exposure, 0.0);
   EXPECT_EQ(ideal.miss_blur_half_px, 0.0);
+  EXPECT_EQ(ideal.min_depth_pixels_width, 0.0);  // the hard reach of 25 px
+  EXPECT_EQ(ideal.reach_blur_time, 0.0);
   const Config config = loadConfigFromString("", "ideal", {"sim.preset=ideal"});
   EXPECT_EQ(config.sim.camera_model.range_reject, 0.0);
   EXPECT_EQ(config.sim.camera_model.blur_exposure, 0.0);
