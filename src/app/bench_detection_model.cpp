@@ -121,7 +121,7 @@ int runBenchDetectionModel(const BenchDetectionModelOptions& options) {
       "bench detection-model: preset {}, seed {}, {} sequences of {} frames per (range, speed) cell, 3 balls a "
       "frame\n",
       choiceName(kSimPresetChoices, config.sim.preset), o.seed, o.sequences_per_cell, o.frames_per_sequence);
-  out += fmt::format("colour exposed {:+.2f} ms after depth this run (both sensors; the model's blur time {:.2f} ms)\n",
+  out += fmt::format("colour exposed {:+.2f} ms after depth this run (both sensors; the model blurs over {:.2f} ms at the middle row)\n",
                      1e3 * colourTimeOffset(config.sim),
                      config.sim.camera_model.blur_exposure > 0.0
                          ? 1e3 * (config.sim.camera_model.blur_exposure + std::abs(colourTimeOffset(config.sim)))
