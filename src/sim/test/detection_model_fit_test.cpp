@@ -40,7 +40,7 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
   const DetectionStatsOptions o = coarseBins();
   RgbdCamera rgbd(config.camera, config.vision, config.sim, Rng::stream(o.seed, 1));
   const DetectionStats rendered = measureDetections(config, rgbd, o);
-  DetectionCamera model_camera(config.camera, config.vision, config.sim.camera_model, Rng::stream(o.seed, 2));
+  DetectionCamera model_camera(config.camera, config.vision, config.sim, Rng::stream(o.seed, 2));
   const DetectionStats model = measureDetections(config, model_camera, o);
   ASSERT_EQ(rendered.bins.size(), model.bins.size());
   for (std::size_t i = 0; i < model.bins.size(); ++i) {
@@ -52,14 +52,11 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
     const bool fast = r.speed_min >= 4.0;
     const bool far = r.range_min >= 2.0;
     // Recall: 8 points; 12 for 4-6 m/s, whose blur misses come in whole sequences (lag-1
-    // 0.4-0.6), so that ~50 sequences give each sensor a standard error of ~5 points. Known
-    // gap: beyond 2 m the model finds up to 11 points more (bench, 150 sequences a cell), more
-    // where a bin's frames crowd its far end (2.25-2.5 m: 60 % against 45 %); for fast far
-    // balls up to 35 points since the colour realism (this seed's colour-depth offset costs
-    // the rendered detector far fast balls; the model's blur does not follow the offset).
+    // 0.4-0.6), so that ~50 sequences give each sensor a standard error of ~5 points. Beyond
+    // 2 m 14 points, and 32 for fast balls (docs/physics.md, known gaps).
     const double d_recall = m.recall() - r.recall();
     EXPECT_GE(d_recall, fast ? -0.12 : -0.08);
-    EXPECT_LE(d_recall, far ? (fast ? 0.40 : 0.14) : (fast ? 0.12 : 0.08));
+    EXPECT_LE(d_recall, far ? (fast ? 0.32 : 0.14) : (fast ? 0.12 : 0.08));
     // Centre RMS within 30 % along the line of sight and across it; 40 % for 4-6 m/s, where
     // the rendered detector's centre also moves with the blur (docs/physics.md).
     const double tol = fast ? 0.4 : 0.3;
@@ -74,7 +71,7 @@ TEST(DetectionModelFit, Deterministic) {
   DetectionStatsOptions o = coarseBins();
   o.sequences_per_cell = 3;
   const auto run = [&] {
-    DetectionCamera camera(config.camera, config.vision, config.sim.camera_model, Rng::stream(o.seed, 2));
+    DetectionCamera camera(config.camera, config.vision, config.sim, Rng::stream(o.seed, 2));
     return measureDetections(config, camera, o);
   };
   const DetectionStats a = run();
@@ -96,6 +93,8 @@ TEST(DetectionModelFit, IdealTermsAreOff) {
   EXPECT_EQ(ideal.lateral_depth_fraction, 0.0);
   EXPECT_EQ(ideal.blur_exposure, 0.0);
   EXPECT_EQ(ideal.miss_blur_half_px, 0.0);
+  EXPECT_EQ(ideal.min_depth_pixels_width, 0.0);  // the hard reach of 25 px
+  EXPECT_EQ(ideal.reach_blur_time, 0.0);
   const Config config = loadConfigFromString("", "ideal", {"sim.preset=ideal"});
   EXPECT_EQ(config.sim.camera_model.range_reject, 0.0);
   EXPECT_EQ(config.sim.camera_model.blur_exposure, 0.0);
