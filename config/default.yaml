@@ -99,6 +99,11 @@ vision:
     center: sphere_fit  # sphere_fit (true centre) or centroid (the report's)
     range_noise_scale: 5.0  # covariance reported: range sigma = this * depth RMS / sqrt(points)
     lateral_noise_px: 0.5  # covariance reported: pixels across the line of sight
+    range_noise_correlation_px: 0.0  # covariance reported: pixels, correlation length of the depth noise (points average as 1 + N / (4 pi l^2)); 0 = independent
+    range_noise_subpixel_slope: 0.0  # covariance reported: px of disparity RMS per m beyond range_noise_subpixel_knee, on top of camera.subpixel
+    range_noise_subpixel_knee: 0.5  # covariance reported: m, range up to which the subpixel is camera.subpixel
+    range_noise_reject: 0.0  # covariance reported: m, range error beyond which the fit fails (the variance is the normal's truncated there); 0 = none
+    lateral_depth_fraction: 0.0  # covariance reported: across the line of sight, this * depth RMS per axis on top of lateral_noise_px
     ransac_seed: 1  # seed of RANSAC sampling
 
   # extrinsic calibration: ground planes and three balls at known places

@@ -192,10 +192,7 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     const Vec3 across2 = ray.cross(across1);
     // Per-pixel depth RMS (Intel's, with the range-dependent subpixel where configured) over
     // the pixels the ball's fit averages: N, or fewer where the noise is correlated.
-    double pixel_rms = depthRms(camera_, c_C.z());
-    if (model_.depth_subpixel_slope > 0.0)
-      pixel_rms *= 1.0 + model_.depth_subpixel_slope * std::max(0.0, c_C.z() - model_.depth_subpixel_knee) /
-                             camera_.subpixel;
+    const double pixel_rms = depthRms(camera_, c_C.z(), model_.depth_subpixel_slope, model_.depth_subpixel_knee);
     const double l = model_.depth_noise_correlation_px;
     const double n_eff = l > 0.0 ? 1.0 + depth_pixels / (4.0 * kPi * l * l) : depth_pixels;
     const double sigma_range = model_.depth_noise_scale * pixel_rms / std::sqrt(n_eff);
@@ -220,8 +217,7 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     // not the true one. By default the two models agree.
     const Mat3 R_WC = X_WC_.linear();
     d.cov_W = R_WC *
-              detectionCovariance_C(camera_, noisy_C, depth_pixels, vision_.detector.range_noise_scale,
-                                    vision_.detector.lateral_noise_px) *
+              detectionCovariance_C(camera_, noisy_C, depth_pixels, vision_.detector) *
               R_WC.transpose();
     frame.balls.push_back(d);
   }

@@ -134,8 +134,7 @@ void ObjectStage::run(const BlobList& blobs, double depth_scale, std::int64_t fr
     const Vec3 p_C = X_CW_ * d.p_W;
     const Mat3 R_WC = X_CW_.linear().transpose();
     d.cov_W = R_WC *
-              detectionCovariance_C(camera_, p_C, static_cast<double>(a.points_W.size()), config_.range_noise_scale,
-                                    config_.lateral_noise_px) *
+              detectionCovariance_C(camera_, p_C, static_cast<double>(a.points_W.size()), config_) *
               R_WC.transpose();
     out.push_back(d);
   }

@@ -88,13 +88,27 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     "sim.camera_model.miss_blur_correlation=0.4",
 };
 
-/// `world`'s own settings, then the measured renderer's and the detection model fitted to
-/// it, then `colour`'s.
+// What the detector believes of its own centres (vision.detector's reported covariance) on
+// the measured camera: the noise the detection model above draws, fitted to the rendered
+// detector's errors (correlated pixels, a subpixel growing with range, the centre moving
+// across the line of sight with the depth noise), so that its NIS is near 1 at rest.
+inline constexpr std::string_view kMeasuredDetector[] = {
+    "vision.detector.range_noise_scale=1.13",
+    "vision.detector.range_noise_correlation_px=3.2",
+    "vision.detector.range_noise_subpixel_slope=0.049",
+    "vision.detector.range_noise_subpixel_knee=0.5",
+    "vision.detector.range_noise_reject=0.045",
+    "vision.detector.lateral_noise_px=0.0",
+    "vision.detector.lateral_depth_fraction=0.7",
+};
+/// `world`'s own settings, then the measured renderer's, the detection model fitted to it
+/// and the detector's belief of it, then `colour`'s.
 inline std::vector<std::string_view> withMeasuredRenderer(std::span<const std::string_view> world,
                                                           std::span<const std::string_view> colour) {
   std::vector<std::string_view> all(world.begin(), world.end());
   all.insert(all.end(), std::begin(kMeasuredRenderer), std::end(kMeasuredRenderer));
   all.insert(all.end(), std::begin(kMeasuredDetections), std::end(kMeasuredDetections));
+  all.insert(all.end(), std::begin(kMeasuredDetector), std::end(kMeasuredDetector));
   all.insert(all.end(), colour.begin(), colour.end());
   return all;
 }

@@ -120,17 +120,13 @@ inline double depthRms(const CameraConfig& c, double z) {
   return z * z * c.subpixel / (c.depth.fx * c.baseline);
 }
 
-/// m^2, camera frame C: covariance of a ball centre at p_C (metres) fitted to `depth_pixels`
-/// depth pixels: range noise range_scale * depthRms(z) / sqrt(depth_pixels) along the line
-/// of sight (a fit averages its pixels, range_scale says how well), and lateral_px colour
-/// pixels across it. The model both the detector and the simulated camera report.
-inline Mat3 detectionCovariance_C(const CameraConfig& c, const Vec3& p_C, double depth_pixels, double range_scale,
-                                  double lateral_px) {
-  const Vec3 ray = p_C.normalized();
-  const double sigma_range = range_scale * depthRms(c, p_C.z()) / std::sqrt(std::max(1.0, depth_pixels));
-  const double sigma_lateral = lateral_px * p_C.z() / c.color.fx;
-  return sigma_range * sigma_range * ray * ray.transpose() +
-         sigma_lateral * sigma_lateral * (Mat3::Identity() - ray * ray.transpose());
+/// Metres: the per-pixel depth RMS at range z (metres) of a camera whose subpixel grows
+/// with range: camera.subpixel up to `knee` metres, then `slope` pixels of disparity RMS
+/// more per metre (the real D435's, fitted by `bench camera-model`). slope 0 is depthRms.
+inline double depthRms(const CameraConfig& c, double z, double slope, double knee) {
+  double rms = depthRms(c, z);
+  if (slope > 0.0) rms *= 1.0 + slope * std::max(0.0, z - knee) / c.subpixel;
+  return rms;
 }
 
 /// A colour's segmentation thresholds, in OpenCV's 8-bit HSV (H 0..180, i.e. degrees / 2;
@@ -202,6 +198,24 @@ struct DetectorConfig {
   /// (`goalkeeper bench vision`), and lateral_noise_px pixels across the line of sight.
   double range_noise_scale = 5.0;
   double lateral_noise_px = 0.5;   ///< Colour pixels, centre noise across the line of sight.
+  /// Pixels: the correlation length of the camera's depth noise. A ball's N depth points
+  /// average as 1 + N / (4 pi l^2) independent ones, not N: on the real D435 neighbouring
+  /// pixels correlate at 0.85-0.95, and a ball-sized patch's mean is barely better than one
+  /// pixel (docs/physics.md). 0 = independent pixels (the range sigma falls as 1 / sqrt(N)).
+  double range_noise_correlation_px = 0.0;
+  /// Pixels of disparity RMS per metre beyond range_noise_subpixel_knee, on top of
+  /// camera.subpixel, in the per-pixel depth RMS the covariance starts from (the real D435's
+  /// grows with range). 0 = camera.subpixel at every range.
+  double range_noise_subpixel_slope = 0.0;
+  double range_noise_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here.
+  /// Metres: the sphere fit fails its inlier test where the depth noise moved the ball's
+  /// points this far as a whole, so the centres it does report have the variance of a normal
+  /// truncated at +-this (at 2.25 m on the D435 the fit's 42 mm sigma leaves 24 mm). 0 = no
+  /// truncation.
+  double range_noise_reject = 0.0;
+  /// The fit's centre also moves across the line of sight with the depth noise: this
+  /// fraction of the per-pixel depth RMS (depthRms), per axis, on top of lateral_noise_px.
+  double lateral_depth_fraction = 0.0;
   int ransac_seed = 1;              ///< RANSAC samples are seeded per frame from this and the frame number.
 
   template <class V>
@@ -231,9 +245,52 @@ struct DetectorConfig {
     v.value("range_noise_scale", range_noise_scale, Range{0.0, 100.0},
             "covariance reported: range sigma = this * depth RMS / sqrt(points)");
     v.value("lateral_noise_px", lateral_noise_px, Range{0.0, 100.0}, "covariance reported: pixels across the line of sight");
+    v.value("range_noise_correlation_px", range_noise_correlation_px, Range{0.0, 100.0},
+            "covariance reported: pixels, correlation length of the depth noise (points average as 1 + N / (4 pi l^2)); 0 = independent");
+    v.value("range_noise_subpixel_slope", range_noise_subpixel_slope, Range{0.0, 1.0},
+            "covariance reported: px of disparity RMS per m beyond range_noise_subpixel_knee, on top of camera.subpixel");
+    v.value("range_noise_subpixel_knee", range_noise_subpixel_knee, Range{0.0, 10.0},
+            "covariance reported: m, range up to which the subpixel is camera.subpixel");
+    v.value("range_noise_reject", range_noise_reject, Range{0.0, 1.0},
+            "covariance reported: m, range error beyond which the fit fails (the variance is the normal's truncated there); 0 = none");
+    v.value("lateral_depth_fraction", lateral_depth_fraction, Range{0.0, 10.0},
+            "covariance reported: across the line of sight, this * depth RMS per axis on top of lateral_noise_px");
     v.value("ransac_seed", ransac_seed, Range{0, 2147483647}, "seed of RANSAC sampling");
   }
 };
+
+/// m^2, camera frame C: the covariance of a ball centre at p_C (metres) fitted to
+/// `depth_pixels` depth pixels, as the detector `d` believes it: along the line of sight,
+/// d.range_noise_scale times the per-pixel depth RMS over the square root of the pixels'
+/// independent count (N, or fewer where the noise is correlated); across it,
+/// d.lateral_noise_px colour pixels and d.lateral_depth_fraction of the depth RMS; the
+/// depth terms as what is left of them where the fit fails beyond d.range_noise_reject. The
+/// model both the detector and the simulated camera report.
+inline Mat3 detectionCovariance_C(const CameraConfig& c, const Vec3& p_C, double depth_pixels,
+                                  const DetectorConfig& d) {
+  const Vec3 ray = p_C.normalized();
+  const double z = p_C.z();
+  const double n = std::max(1.0, depth_pixels);
+  const double l = d.range_noise_correlation_px;
+  const double n_eff = l > 0.0 ? 1.0 + n / (4.0 * kPi * l * l) : n;
+  const double pixel_rms = depthRms(c, z, d.range_noise_subpixel_slope, d.range_noise_subpixel_knee);
+  double sigma_range = d.range_noise_scale * pixel_rms / std::sqrt(n_eff);
+  // The depth noise's draw also moves the centre across the line of sight: in proportion to
+  // it, so that a fit failed for its range error takes its lateral error with it.
+  double sigma_depth = d.lateral_depth_fraction * depthRms(c, z);
+  if (d.range_noise_reject > 0.0 && sigma_range > 0.0) {
+    // Variance of N(0, s^2) truncated to [-c, c]: s^2 (1 - 2 a phi(a) / (2 Phi(a) - 1)), a = c / s.
+    const double a = d.range_noise_reject / sigma_range;
+    const double phi = std::exp(-0.5 * a * a) / std::sqrt(2.0 * kPi);
+    const double mass = std::erf(a / std::sqrt(2.0));
+    const double kept = std::sqrt(std::max(0.0, 1.0 - 2.0 * a * phi / mass));
+    sigma_range *= kept;
+    sigma_depth *= kept;
+  }
+  const double sigma_px = d.lateral_noise_px * z / c.color.fx;
+  const double var_lateral = sigma_px * sigma_px + sigma_depth * sigma_depth;
+  return sigma_range * sigma_range * ray * ray.transpose() + var_lateral * (Mat3::Identity() - ray * ray.transpose());
+}
 
 struct VisionConfig {
   VolumeMask volume;

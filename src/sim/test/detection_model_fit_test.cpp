@@ -62,6 +62,13 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
     const double tol = fast ? 0.4 : 0.3;
     EXPECT_NEAR(m.rmsRange() / r.rmsRange(), 1.0, tol);
     EXPECT_NEAR(m.rmsAcross() / r.rmsAcross(), 1.0, tol);
+    // The covariance both report is honest (vision.detector's belief of the measured camera,
+    // its correlated pixels and failed fits): NIS / 3 within 0.5 of 1. Not for moving balls
+    // within 1 m, whose rendered centre the blur moves ahead (2.5-5.5 there, docs/physics.md).
+    if (!(r.range_max <= 1.0 && r.speed_max > 0.0)) {
+      EXPECT_NEAR(r.nisRatio(), 1.0, 0.5);
+    }
+    EXPECT_NEAR(m.nisRatio(), 1.0, 0.5);
   }
 }
 
