@@ -413,6 +413,7 @@ sim:
     camera_angle_deg: 0.0  # degrees, std dev of the true camera angles
 
   arm_warmup_moves: 8  # arm moves before the match for the kalman planner's servo learning (0: each shot starts from the datasheet)
+  oracle_sight: release  # what the oracle planner knows of a thrown ball: release (its truth from release) or first_sight (from the first frame that could show it, with the camera's latency)
 
 # transport between the vision, planner and arm processes
 lcm:

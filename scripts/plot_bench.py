@@ -4,7 +4,7 @@
 Usage: plot_bench.py OUT.svg BENCH.json [BENCH.json ...]
 
 One panel per file (a preset: ideal, realistic, hard), one line per planner (seed,
-kalman, oracle, none) through the middle of each speed band, with its 95 % interval as
+kalman, sighted, oracle, none) through the middle of each speed band, with its 95 % interval as
 a whisker. Bands with no ball on target are left out. Pure Python 3 (standard library),
 so the figure can be remade on any machine that runs the bench; the SVG is plain text
 and diffs in review.
@@ -12,7 +12,7 @@ and diffs in review.
 import json
 import sys
 
-COLOURS = {"seed": "#d62728", "kalman": "#1f77b4", "oracle": "#2ca02c", "none": "#7f7f7f"}
+COLOURS = {"seed": "#d62728", "kalman": "#1f77b4", "sighted": "#9467bd", "oracle": "#2ca02c", "none": "#7f7f7f"}
 W, H = 360, 260          # one panel, px
 ML, MR, MT, MB = 48, 12, 30, 40
 
@@ -57,7 +57,7 @@ def panel(bench, x0):
             x = sx((b["min_speed"] + b["max_speed"]) / 2)
             lo, hi = b["save_rate_ci95"]
             out.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="%s" stroke-width="1"/>'
-                       % (x + (i - 1.5) * 2, sy(lo), x + (i - 1.5) * 2, sy(hi), colour))
+                       % (x + (i - (len(planners) - 1) / 2) * 2, sy(lo), x + (i - (len(planners) - 1) / 2) * 2, sy(hi), colour))
             pts.append("%.1f,%.1f" % (x, sy(b["save_rate"])))
         if pts:
             out.append('<polyline points="%s" fill="none" stroke="%s" stroke-width="2"/>' % (" ".join(pts), colour))

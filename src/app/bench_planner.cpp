@@ -20,10 +20,22 @@
 namespace gk::app {
 namespace {
 
-// The oracle is the physical limit; none, an arm that never moves, the floor (balls that
-// hit it standing at the ready pose).
-constexpr std::array<PlannerKind, 4> kKinds{PlannerKind::Seed, PlannerKind::Kalman, PlannerKind::Oracle,
-                                            PlannerKind::None};
+// The oracle is the physical limit; the sighted oracle the limit of a keeper that knows all
+// its camera could show it (sim.oracle_sight first_sight: told a thrown ball's truth only
+// from the first frame exposed after the hand left it, with the camera's latency), so that
+// the gap between the two is the camera's and the gap below it the planner's; none, an arm
+// that never moves, the floor (balls that hit it standing at the ready pose).
+struct BenchedPlanner {
+  const char* name;  ///< Its column and its JSON key.
+  PlannerKind kind;
+  OracleSight sight;
+};
+constexpr std::array<BenchedPlanner, 5> kKinds{{{"seed", PlannerKind::Seed, OracleSight::Release},
+                                                {"kalman", PlannerKind::Kalman, OracleSight::Release},
+                                                {"sighted", PlannerKind::Oracle, OracleSight::FirstSight},
+                                                {"oracle", PlannerKind::Oracle, OracleSight::Release},
+                                                {"none", PlannerKind::None, OracleSight::Release}}};
+constexpr std::size_t kSeed = 0, kKalman = 1, kSighted = 2, kOracle = 3, kNone = 4;
 constexpr std::array<int, 3> kHorizonsMs{300, 200, 100};
 
 struct ErrorStats {
@@ -81,7 +93,8 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
   try {
     for (std::size_t k = 0; k < kKinds.size(); ++k) {
       Config c = config;
-      c.planner.kind = kKinds[k];
+      c.planner.kind = kKinds[k].kind;
+      c.sim.oracle_sight = kKinds[k].sight;
       const MatchRunner runner(c);
       const auto t0 = std::chrono::steady_clock::now();
       for (const ShotResult& r : parallelMap(n, options.jobs, [&](int i) { return runner.runShot(i); })) {
@@ -117,19 +130,21 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     }
   }
 
-  const Scoreboard& oracle = boards[2];
+  const Scoreboard& oracle = boards[kOracle];
   std::string out = fmt::format("bench planner: {} shots, seed {}, preset {}, {} camera, sensor {}\n\n", n,
                                 config.sim.seed, choiceName(kSimPresetChoices, config.sim.preset), config.camera.name,
                                 choiceName(kSensorKindChoices, config.sim.sensor));
-  out += "save rate, % of balls on target [95 % interval]\n";
+  out += "save rate, % of balls on target [95 % interval]; sighted = the oracle from the camera's first sight\n";
   constexpr int kLabel = 30;  // "1.0-1.5 m/s ( 140 on target)", "2-ball shots ( 310 on target)"
-  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n", "speed band", kLabel, "seed", "kalman",
-                     "oracle", "none", "kalman-oracle", "seed-oracle");
+  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>14}  {:>11}\n", "speed band", kLabel, "seed",
+                     "kalman", "sighted", "oracle", "none", "kalman-oracle", "kalman-sighted", "seed-oracle");
   const auto row = [&](const std::string& name, const auto& band) {
-    out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>11}\n",
+    out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18} {:>18}   {:>13}  {:>14}  {:>11}\n",
                        fmt::format("{:<12} ({:>4} on target)", name, band(oracle).on_target), kLabel,
-                       pctInterval(band(boards[0])), pctInterval(band(boards[1])), pctInterval(band(oracle)),
-                       pctInterval(band(boards[3])), gap(band(boards[1]), band(oracle)), gap(band(boards[0]), band(oracle)));
+                       pctInterval(band(boards[kSeed])), pctInterval(band(boards[kKalman])),
+                       pctInterval(band(boards[kSighted])), pctInterval(band(oracle)), pctInterval(band(boards[kNone])),
+                       gap(band(boards[kKalman]), band(oracle)), gap(band(boards[kKalman]), band(boards[kSighted])),
+                       gap(band(boards[kSeed]), band(oracle)));
   };
   for (std::size_t b = 0; b <= oracle.bands().size(); ++b) {
     const bool all = b == oracle.bands().size();
@@ -144,15 +159,15 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
       if (band(oracle).balls > 0) row(fmt::format("{}-ball shots", k + 1), band);
     }
   }
-  out += fmt::format("{:<{}} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f}\n", "wall time, s", kLabel, seconds[0], seconds[1],
-                     seconds[2], seconds[3]);
+  out += fmt::format("{:<{}} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f} {:>18.1f}\n", "wall time, s", kLabel, seconds[0],
+                     seconds[1], seconds[2], seconds[3], seconds[4]);
   // Simulated time over the CPU time it took (wall time x threads): how much faster than
   // real time one core runs the match.
   const auto speed = [&](std::size_t k) {
     return seconds[k] > 0.0 ? fmt::format("{:.0f}x", simulated[k] / (seconds[k] * std::max(1, options.jobs))) : "-";
   };
-  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", kLabel, speed(0), speed(1),
-                     speed(2), speed(3));
+  out += fmt::format("{:<{}} {:>18} {:>18} {:>18} {:>18} {:>18}\n\n", "real time per core", kLabel, speed(0), speed(1),
+                     speed(2), speed(3), speed(4));
   out += "goal-line crossing error, mm (balls that reached the line, both predicting)\n";
   // The RMS is ruled by a few balls whose short track points nearly along the line (a
   // 1 m miss or two); the median and the 90th percentile show the typical ball and the tail.
@@ -180,14 +195,14 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
       const auto [lo, hi] = s.total().saveRateInterval95();
       j += fmt::format("    \"{}\": {{\"save_rate\": {:.6f}, \"save_rate_ci95\": [{:.6f}, {:.6f}], \"on_target\": {}, "
                        "\"saves\": {}, \"wall_time_s\": {:.3f}, \"simulated_s\": {:.3f}, \"bands\": [",
-                       choiceName(kPlannerKindChoices, kKinds[k]), s.saveRate(), lo, hi, s.onTarget(), s.saves(),
+                       kKinds[k].name, s.saveRate(), lo, hi, s.onTarget(), s.saves(),
                        seconds[k], simulated[k]);
       for (std::size_t b = 0; b < s.bands().size(); ++b) j += (b ? ", " : "") + Scoreboard::bandJson(s.bands()[b]);
       j += "], \"by_balls_per_shot\": [";
       for (std::size_t b = 0; b < s.byBallsPerShot().size(); ++b)
         j += (b ? ", " : "") + Scoreboard::bandJson(s.byBallsPerShot()[b]);
       j += "]";
-      if (kKinds[k] != PlannerKind::Oracle) {
+      if (k != kOracle) {
         j += ", \"gap_to_oracle_points\": [";
         for (std::size_t b = 0; b < s.bands().size(); ++b)
           j += fmt::format("{}{:.3f}", b ? ", " : "", 100.0 * (s.bands()[b].saveRate() - oracle.bands()[b].saveRate()));

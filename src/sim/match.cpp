@@ -93,11 +93,12 @@ struct Clock {
 /// Puts every ball due by t in play; `planner` (the keeper's run only) is told the truth,
 /// which only the oracle uses, and its answer replaces `target` when it has one.
 void releaseDue(World& world, const Shot& shot, std::size_t& released, double t, Planner* planner = nullptr,
-                std::optional<Pose2>* target = nullptr) {
+                std::optional<Pose2>* target = nullptr, std::map<int, double>* t_in_view = nullptr) {
   while (released < shot.balls.size() && shot.balls[released].t_release <= t + 1e-12) {
     const BallRelease& b = shot.balls[released];
     const int id = throwBall(world, b);
     ++released;
+    if (t_in_view) (*t_in_view)[id] = t + b.hand_time;  // s: the hand leaves it
     if (!planner) continue;
     const Plan plan = planner->onTruth(BallTruth{id, b.color, RollingBall{t, b.p0, b.v0, b.rolling_decel}}, t);
     if (plan.target) *target = plan.target->paddle;
@@ -273,6 +274,12 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
   // Real time: the pipeline's verdict on each frame a capture thread is working on, by camera and frame number.
   std::map<std::pair<std::size_t, std::int64_t>, FrameDelivery> pending;
   std::optional<Pose2> target;
+  // sim.oracle_sight first_sight: the oracle is told of a thrown ball only from the delivery
+  // of the first frame exposed after the hand left it (not at release).
+  const bool oracle = c.planner.kind == PlannerKind::Oracle;
+  const bool sighted = oracle && c.sim.oracle_sight == OracleSight::FirstSight;
+  std::map<int, double> t_in_view;  // thrown ball id -> s, when the thrower's hand leaves it
+  std::map<int, double> t_sight;    // thrown ball id -> s, delivery of the first frame exposed after
 
   Clock clock{c.sim.physics_dt};
   std::size_t released = 0;
@@ -301,20 +308,31 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
         }
       }
     }
-    releaseDue(world, shot, released, t, planner.get(), &target);
+    if (sighted)
+      releaseDue(world, shot, released, t, nullptr, nullptr, &t_in_view);
+    else
+      releaseDue(world, shot, released, t, planner.get(), &target);
     while (!in_flight.empty() && std::get<0>(in_flight.begin()->first) <= t + kEps) {
       const DetectionFrame& frame = in_flight.begin()->second;
       ++result.stats.frames;
       result.stats.detections += static_cast<int>(frame.balls.size());
       // The oracle is the limit: it is told every ball's true state now, not only at its
       // release, so that a slide, a sloping felt, a seam or a collision does not fool it.
-      if (c.planner.kind == PlannerKind::Oracle)
-        for (const BallState& b : world.balls())
-          if (b.fate == BallFate::Rolling && b.v.norm() > 1e-6)
-            (void)planner->onTruth(BallTruth{b.id, b.color, RollingBall{t, b.p, b.v, b.rolling_decel}}, t);
+      // Sighted, a thrown ball only once a frame that shows it has arrived (lying balls are
+      // in view from the start).
+      if (oracle)
+        for (const BallState& b : world.balls()) {
+          if (b.fate != BallFate::Rolling || b.v.norm() <= 1e-6) continue;
+          if (sighted && t_in_view.count(b.id)) {
+            const auto seen = t_sight.find(b.id);
+            if (seen == t_sight.end() || seen->second > t + kEps) continue;
+          }
+          (void)planner->onTruth(BallTruth{b.id, b.color, RollingBall{t, b.p, b.v, b.rolling_decel}}, t);
+        }
       const Plan plan = planner->update(frame, t);
       if (plan.target) {
         ++result.stats.plans;
+        if (plan.target->ball_id != 0 && !result.stats.first_intercept) result.stats.first_intercept = t;
         target = plan.target->paddle;
       } else {
         target.reset();
@@ -346,6 +364,12 @@ ShotResult MatchRunner::run(int index, bool real_time) const {
         ++result.stats.frames_lost;
         continue;
       }
+      if (sighted)
+        for (const auto& [id, t_view] : t_in_view)
+          if (t_after + kEps >= t_view) {
+            const auto [it, fresh] = t_sight.try_emplace(id, delivery.t_deliver);
+            if (!fresh) it->second = std::min(it->second, delivery.t_deliver);
+          }
       if (real_time) {
         if (!workers[k]->submit(world.balls(), world.sceneBoxes(), c.sim.ball.radius, t_after, n))
           ++result.stats.frames_dropped;

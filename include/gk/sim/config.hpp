@@ -513,6 +513,16 @@ enum class SensorKind {
 inline constexpr Choice<SensorKind> kSensorKindChoices[] = {{"detections", SensorKind::Detections},
                                                             {"rgbd", SensorKind::Rgbd}};
 
+/// What the oracle planner is told of a thrown ball, and from when.
+enum class OracleSight {
+  Release,    ///< Its true state from its release: the physical limit of any keeper.
+  FirstSight, ///< Its true state from the delivery of the first frame exposed after the thrower's
+              ///< hand left it: the limit of a keeper that knows all its camera could show it.
+};
+
+inline constexpr Choice<OracleSight> kOracleSightChoices[] = {{"release", OracleSight::Release},
+                                                              {"first_sight", OracleSight::FirstSight}};
+
 /// How the simulated arm's servos are reached.
 enum class ServoBusKind {
   Emulated, ///< The Dynamixel driver's packets into emulated servos, on bus time: what runs on hardware.
@@ -559,6 +569,10 @@ struct SimConfig {
   /// shot starts from what a robot that had made them knows of its servos, as the robot's
   /// planner, which runs from shot to shot, does. 0: every shot starts from the datasheet.
   int arm_warmup_moves = 8;
+  /// planner.kind oracle: told each thrown ball's truth from its release, or only from the
+  /// first frame that could show it, delivered with the camera's latency (frame phase, lost
+  /// frames and all): the second separates what the camera costs from what the planner does.
+  OracleSight oracle_sight = OracleSight::Release;
 
   template <class V>
   void visit(V& v) {
@@ -583,6 +597,9 @@ struct SimConfig {
     v.section("model_error", model_error, "the simulated robot against the planner's model: servos, supply, camera pose");
     v.value("arm_warmup_moves", arm_warmup_moves, Range{0, 1000},
             "arm moves before the match for the kalman planner's servo learning (0: each shot starts from the datasheet)");
+    v.choice("oracle_sight", oracle_sight, std::span{kOracleSightChoices},
+             "what the oracle planner knows of a thrown ball: release (its truth from release) or first_sight "
+             "(from the first frame that could show it, with the camera's latency)");
   }
 };
 

@@ -49,6 +49,9 @@ struct ShotStats {
   int frames = 0;          ///< Camera frames delivered to the planner.
   int detections = 0;      ///< Ball detections in them.
   int plans = 0;           ///< Frames after which the planner had a target.
+  /// Seconds of simulated time: when a frame first left the planner aiming at a ball, not at
+  /// its ready pose (unset: never).
+  std::optional<double> first_intercept;
   /// Controller cycles whose target was out of reach, beyond the joint limits or in a keep-out zone.
   int unreachable = 0;
   double duration = 0.0;   ///< Seconds of simulated time.

@@ -8,7 +8,7 @@ gk="$1"
 "$gk" bench planner --shots 12 --jobs 2 --json "$tmp/bp.json" >"$tmp/out" 2>"$tmp/err"
 check "bench planner exits 0" test $? -eq 0
 for key in '"planners"' '"seed": {' '"kalman": {' '"oracle": {' '"bands"' '"prediction_error_mm"' '"300"' '"200"' '"100"' \
-  '"gap_to_oracle_points"' '"none": {' '"save_rate_ci95"' '"preset": "realistic"'; do
+  '"gap_to_oracle_points"' '"none": {' '"sighted": {' '"save_rate_ci95"' '"preset": "realistic"'; do
   check "bench JSON has $key" grep -q "$key" "$tmp/bp.json"
 done
 if command -v python3 >/dev/null; then

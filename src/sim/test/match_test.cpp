@@ -47,6 +47,30 @@ TEST(Match, Deterministic) {
   EXPECT_NE(a, runMatch(c, 12));
 }
 
+// The sighted oracle is told of a thrown ball only from the first frame exposed after the hand
+// left it, delivered with the camera's latency: it goes without a target for that long.
+TEST(Match, SightedOracleWaitsForTheCamera) {
+  Config c;
+  c.planner.kind = PlannerKind::Oracle;
+  c.sim.shots.lying_balls_max = 0;
+  c.sim.shots.hand_time_min = c.sim.shots.hand_time_max = 0.15;
+  const auto run = [&](OracleSight sight) {
+    c.sim.oracle_sight = sight;
+    return MatchRunner(c).runShot(0);
+  };
+  const ShotResult release = run(OracleSight::Release);
+  const ShotResult sighted = run(OracleSight::FirstSight);
+  ASSERT_TRUE(release.stats.first_intercept && sighted.stats.first_intercept);
+  // The first frame exposed once the hand is gone, delivered 40 ms later: within a frame
+  // period (60 fps) of release + 0.15 s + the latency. Told at release, the oracle plans on
+  // the first frame it is given.
+  const double t_release = sighted.balls.at(0).release.t_release;
+  const double t_seen = t_release + 0.15 + c.camera.latency;
+  EXPECT_GE(*sighted.stats.first_intercept, t_seen - 1e-6);
+  EXPECT_LE(*sighted.stats.first_intercept, t_seen + 1.0 / c.camera.rate + 1e-6);
+  EXPECT_LT(*release.stats.first_intercept, t_release + 1.0 / c.camera.rate + 1e-6);
+}
+
 // Shot k gives the same outcome whether it is run alone or after others (shots are independent).
 TEST(Match, ShotsIndependent) {
   MatchRunner runner{Config{}};
