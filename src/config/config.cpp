@@ -864,6 +864,46 @@ void checkRelations(const Config& c) {
     }
   }
 
+  // The arm parks at home with torque on until it gets there: a home outside a joint's
+  // limits is never reached, and the arm would stop short of it and let go.
+  const std::pair<const char*, double> home[] = {
+      {"arm.home.shoulder_deg", c.arm.home.shoulder_deg}, {"arm.home.elbow_deg", c.arm.home.elbow_deg},
+      {"arm.home.wrist_deg", c.arm.home.wrist_deg}};
+  for (std::size_t i = 0; i < std::size(joints); ++i) {
+    const std::string name = joints[i].first;
+    const JointConfig& j = *joints[i].second;
+    if (!(home[i].second >= j.min_deg && home[i].second <= j.max_deg))
+      violated({home[i].first, name + ".min_deg", name + ".max_deg"},
+               shortest(home[i].second) + " deg is outside the joint's limits " + shortest(j.min_deg) + ".." +
+                   shortest(j.max_deg) + " deg; the arm could not park there");
+  }
+
+  // The detector's morphology kernels are centred squares, and each colour range must hold
+  // some colour (hue wraps through red; saturation and value do not).
+  const DetectorConfig& d = c.vision.detector;
+  for (const auto& [k, key] : {std::pair{d.dilate_1, "vision.detector.dilate_1"}, std::pair{d.erode_1, "vision.detector.erode_1"},
+                               std::pair{d.erode_2, "vision.detector.erode_2"}, std::pair{d.dilate_2, "vision.detector.dilate_2"},
+                               std::pair{d.erode_3, "vision.detector.erode_3"}})
+    if (k % 2 == 0) violated({key}, std::to_string(k) + " px is even; a kernel has a centre pixel, so its size is odd");
+  for (const auto& [r, key] : {std::pair{&d.green, std::string("vision.detector.green")},
+                               std::pair{&d.blue, std::string("vision.detector.blue")},
+                               std::pair{&d.orange, std::string("vision.detector.orange")}}) {
+    checkMinMax(r->s_min, r->s_max, key + ".s_min", key + ".s_max");
+    checkMinMax(r->v_min, r->v_max, key + ".v_min", key + ".v_max");
+  }
+
+  // The rendered scene: a felt with an area and a light from somewhere.
+  const RenderConfig& render = c.sim.render;
+  checkLess(render.felt_x_min, render.felt_x_max, "sim.render.felt_x_min", "sim.render.felt_x_max");
+  checkLess(render.felt_y_min, render.felt_y_max, "sim.render.felt_y_min", "sim.render.felt_y_max");
+  {
+    const auto& l = render.light_direction;
+    if (!(l[0] * l[0] + l[1] * l[1] + l[2] * l[2] > 1e-18))
+      violated({"sim.render.light_direction"}, "[0, 0, 0] has no direction; give the way the light comes from");
+  }
+  checkMinMax(render.hole_cluster_min_pixels, render.hole_cluster_mean_pixels, "sim.render.hole_cluster_min_pixels",
+              "sim.render.hole_cluster_mean_pixels");
+
   const BallConfig& b = c.sim.ball;
   checkMinMax(b.rolling_decel_min, b.rolling_decel_max, "sim.ball.rolling_decel_min", "sim.ball.rolling_decel_max");
   checkMinMax(b.seam_x_min, b.seam_x_max, "sim.ball.seam_x_min", "sim.ball.seam_x_max");

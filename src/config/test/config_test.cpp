@@ -693,6 +693,32 @@ TEST(Config, BadColoursAreRejected) {
   EXPECT_NO_THROW(loadConfig("", {"sim.shots.balls_per_shot_min=3", "sim.shots.balls_per_shot_max=3"}));
 }
 
+// Keys the renderer, the detector or the arm would refuse only at run time are refused when
+// the configuration loads, naming the key (issue 18 items 3, 6 and 7).
+TEST(Config, RunTimeRefusalsAreLoadErrors) {
+  struct Case {
+    std::vector<std::string> set;
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {{"sim.render.felt_x_min=3.0"}, {"sim.render.felt_x_min: 3 must be less than sim.render.felt_x_max"}},
+      {{"sim.render.felt_y_max=-1.0"}, {"sim.render.felt_y_min", "sim.render.felt_y_max"}},
+      {{"sim.render.light_direction=[0, 0, 0]"}, {"sim.render.light_direction", "no direction"}},
+      {{"sim.render.hole_cluster_mean_pixels=10"}, {"sim.render.hole_cluster_min_pixels", "hole_cluster_mean_pixels"}},
+      {{"vision.detector.erode_2=4"}, {"vision.detector.erode_2: 4 px is even"}},
+      {{"vision.detector.orange.s_min=200", "vision.detector.orange.s_max=100"},
+       {"vision.detector.orange.s_min: 200 must not exceed vision.detector.orange.s_max"}},
+      {{"vision.detector.blue.v_min=90", "vision.detector.blue.v_max=80"}, {"vision.detector.blue.v_min"}},
+      {{"arm.home.shoulder_deg=170"}, {"arm.home.shoulder_deg: 170 deg is outside the joint's limits"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.set.front());
+    EXPECT_TRUE(failsWith("", c.set, c.expected));
+  }
+  // Hue wraps through red: h_min above h_max is a range, not an empty one.
+  EXPECT_NO_THROW(loadConfig("", {"vision.detector.orange.h_min=170", "vision.detector.orange.h_max=10"}));
+}
+
 // A range-dependent subpixel needs a camera subpixel to grow from: 0 would make NaN noise.
 TEST(Config, SubpixelSlopeNeedsACameraSubpixel) {
   EXPECT_TRUE(failsWith("", {"camera.subpixel=0", "sim.camera_model.depth_subpixel_slope=0.05"},
