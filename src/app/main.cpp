@@ -13,6 +13,10 @@
 
 namespace {
 
+// Counts of shots and samples: at least one, and few enough that their results fit in memory
+// and their products (4 * samples, shots * balls) in an int.
+const CLI::Range kCountRange(1, 1000000);
+
 void addConfigOptions(CLI::App* cmd, gk::app::ConfigOptions& o) {
   cmd->add_option("--config", o.path, "YAML configuration file (default: built-in defaults = config/default.yaml)");
   cmd->add_option("--set", o.sets, "override one key, e.g. --set planner.outer_radius=0.2 (repeatable)")
@@ -43,7 +47,7 @@ int main(int argc, char** argv) {
   gk::app::SimOptions sim;
   CLI::App* sim_cmd = app.add_subcommand("sim", "run a simulated match and score it by speed band");
   addConfigOptions(sim_cmd, sim.config);
-  sim_cmd->add_option("--shots", sim.shots, "number of shots")->capture_default_str();
+  sim_cmd->add_option("--shots", sim.shots, "number of shots")->capture_default_str()->check(kCountRange);
   sim_cmd->add_option("--seed", sim.seed, "random seed (default: the configuration's sim.seed)");
   sim_cmd->add_option("--json", sim.json_path, "also write the results as JSON to this file");
   sim_cmd->add_option("--jobs", sim.jobs,
@@ -118,7 +122,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_planner_cmd = bench_cmd->add_subcommand(
       "planner", "save rates of the seed, kalman and oracle planners on the same shots, and prediction error");
   addConfigOptions(bench_planner_cmd, bench_planner.config);
-  bench_planner_cmd->add_option("--shots", bench_planner.shots, "shots per planner")->capture_default_str();
+  bench_planner_cmd->add_option("--shots", bench_planner.shots, "shots per planner")->capture_default_str()->check(kCountRange);
   bench_planner_cmd->add_option("--seed", bench_planner.seed, "random seed (default: the configuration's sim.seed)");
   bench_planner_cmd->add_option("--jobs", bench_planner.jobs, "worker threads; results do not depend on it")
       ->capture_default_str();
@@ -146,7 +150,8 @@ int main(int argc, char** argv) {
   cal_cmd->require_subcommand(0, 1);
   addConfigOptions(cal_cmd, cal.config);
   cal_cmd->add_option("--camera", cal.camera, "camera.name or an extra_cameras name (default: camera)");
-  cal_cmd->add_option("--samples", cal.samples, "plane and ball samples to collect (default: vision.calibration.*)");
+  cal_cmd->add_option("--samples", cal.samples, "plane and ball samples to collect (default: vision.calibration.*)")
+      ->check(kCountRange);
   cal_cmd->add_option("--bag", cal.bag_path, "collect from a RealSense .bag recording instead of the simulated camera");
   cal_cmd->add_option("--sim-pose", cal.sim_pose, "the simulated camera's true pose: x,y,z (m),roll,pitch,yaw (deg)")
       ->delimiter(',')
@@ -162,7 +167,7 @@ int main(int argc, char** argv) {
   cal_solve->add_option("--out", cal.out_path, "write rotation, translation, height, roll, pitch, yaw, transformed");
   CLI::App* cal_check = cal_cmd->add_subcommand("check", "do all configured cameras see the calibration balls in the same place?");
   addConfigOptions(cal_check, cal.config);
-  cal_check->add_option("--samples", cal.samples, "rendered frames per camera")->capture_default_str();
+  cal_check->add_option("--samples", cal.samples, "rendered frames per camera")->capture_default_str()->check(kCountRange);
   cal_check->add_option("--tolerance", cal.tolerance, "metres two cameras may disagree by")->capture_default_str();
   cal_check->add_option("--truth-config", cal.truth_config_path,
                         "configuration with the cameras' true poses, rendered from (default: --config's)");
@@ -230,22 +235,35 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : gk::app::kExitUsage;
   }
-  if (sim_cmd->parsed()) return gk::app::runSim(sim);
-  if (servo_cmd->parsed()) return gk::app::runServo(servo);
-  if (defaults_cmd->parsed()) return configCommand(cfg, true);
-  if (show_cmd->parsed()) return configCommand(cfg, false);
-  if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
-  if (bench_camera_cmd->parsed()) return gk::app::runBenchCameraModel(bench_camera);
-  if (bench_detmodel_cmd->parsed()) return gk::app::runBenchDetectionModel(bench_detmodel);
-  if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
-  if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
-  if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
-  if (vision_cmd->parsed()) return gk::app::runVisionProcess(vision_proc);
-  if (arm_cmd->parsed()) return gk::app::runArmProcess(arm_proc);
-  if (replay_cmd->parsed()) return gk::app::runReplay(replay);
-  if (run_cmd->parsed()) return gk::app::runAll(run);
-  if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
-  if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
-  if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);
-  return gk::app::kExitUsage;
+  const auto dispatch = [&]() -> int {
+    if (sim_cmd->parsed()) return gk::app::runSim(sim);
+    if (servo_cmd->parsed()) return gk::app::runServo(servo);
+    if (defaults_cmd->parsed()) return configCommand(cfg, true);
+    if (show_cmd->parsed()) return configCommand(cfg, false);
+    if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
+    if (bench_camera_cmd->parsed()) return gk::app::runBenchCameraModel(bench_camera);
+    if (bench_detmodel_cmd->parsed()) return gk::app::runBenchDetectionModel(bench_detmodel);
+    if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
+    if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
+    if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);
+    if (vision_cmd->parsed()) return gk::app::runVisionProcess(vision_proc);
+    if (arm_cmd->parsed()) return gk::app::runArmProcess(arm_proc);
+    if (replay_cmd->parsed()) return gk::app::runReplay(replay);
+    if (run_cmd->parsed()) return gk::app::runAll(run);
+    if (cal_solve->parsed()) return gk::app::runCalibrateSolve(cal);
+    if (cal_check->parsed()) return gk::app::runCalibrateCheck(cal);
+    if (cal_cmd->parsed()) return gk::app::runCalibrate(cal);
+    return gk::app::kExitUsage;
+  };
+  // No command ends in std::terminate: what a command did not catch (memory it could not
+  // get, a library's exception) is an error with its reason, exit 1.
+  try {
+    return dispatch();
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory: the command asked for more than this machine has (too many shots, samples or frames?)");
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  }
+  return gk::app::kExitFailure;
 }
+

@@ -1220,9 +1220,25 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
   if (!in) {
     throw ConfigError(path + ": cannot open the configuration file for reading");
   }
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // A configuration is a few kilobytes: read at most kMaxConfigBytes, so that /dev/zero or
+  // a wrong path to a recording is refused, not read until memory runs out.
+  constexpr std::size_t kMaxConfigBytes = 4u << 20;
+  std::string text;
+  try {
+    char chunk[65536];
+    while (in && text.size() <= kMaxConfigBytes) {
+      in.read(chunk, sizeof chunk);
+      text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    }
+  } catch (const std::exception& e) {  // libstdc++ throws from underflow on a read error (EIO)
+    throw ConfigError(path + ": error while reading the configuration file: " + e.what());
+  }
   if (in.bad()) {
     throw ConfigError(path + ": error while reading the configuration file");
+  }
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError(path + ": is larger than " + std::to_string(kMaxConfigBytes >> 20) +
+                      " MiB, not a configuration (they are a few kB)");
   }
   return load(text, path, overrides, beneath);
 }

@@ -25,6 +25,26 @@ code=$?
 check "missing file exits 2" test "$code" -eq 2
 check "missing file is named" grep -q "none.yaml" "$tmp/err"
 
+# Counts beyond what fits in memory, or none at all, and files no configuration is: exit 2,
+# never an abort (issue 18 item 3).
+"$gk" sim --shots 2147483647 >"$tmp/out" 2>"$tmp/err"
+check "absurd --shots exits 2" test $? -eq 2
+check "absurd --shots is named" grep -q -- "--shots" "$tmp/err"
+"$gk" calibrate --samples 600000000 >"$tmp/out" 2>"$tmp/err"
+check "absurd --samples exits 2" test $? -eq 2
+"$gk" sim --shots -5 >"$tmp/out" 2>"$tmp/err"
+check "negative --shots exits 2" test $? -eq 2
+if [[ -e /dev/zero ]]; then
+  "$gk" sim --config /dev/zero --shots 1 >"$tmp/out" 2>"$tmp/err"
+  check "/dev/zero as a configuration exits 2" test $? -eq 2
+  check "/dev/zero is named" grep -q "/dev/zero: is larger than" "$tmp/err"
+fi
+if [[ -r /proc/self/mem ]]; then
+  "$gk" sim --config /proc/self/mem --shots 1 >"$tmp/out" 2>"$tmp/err"
+  check "an unreadable configuration exits 2" test $? -eq 2
+  check "an unreadable configuration is named" grep -q "/proc/self/mem: error while reading" "$tmp/err"
+fi
+
 # A malformed option: exit 2.
 "$gk" sim --shots abc >"$tmp/out" 2>"$tmp/err"
 check "bad option exits 2" test $? -eq 2

@@ -137,6 +137,27 @@ TEST(Config, LoadsFileFromDisk) {
   std::filesystem::remove(path);
 }
 
+// A file larger than any configuration (a recording given by mistake, /dev/zero) is refused
+// after a bounded read, not read until memory runs out.
+TEST(Config, HugeFileIsRefusedAfterABoundedRead) {
+  const std::string path = tempPath("huge.yaml");
+  {
+    std::ofstream out(path);
+    const std::string line = "# " + std::string(1000, 'x') + "\n";
+    for (int i = 0; i < 5000; ++i) out << line;  // ~5 MB of comments
+  }
+  try {
+    loadConfig(path);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": is larger than 4 MiB"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  if (std::filesystem::exists("/dev/zero")) {
+    EXPECT_THROW(loadConfig("/dev/zero"), ConfigError);
+  }
+}
+
 // --- Errors in a file --------------------------------------------------------
 
 // The example of the header's documentation, to the letter.
