@@ -205,7 +205,7 @@ int solveAndWrite(const CalibrationMeasurements& m, const std::map<BallColor, Ve
   }
   std::fputs(report(r, truth).c_str(), stdout);
   if (result) *result = r;
-  if (!out_path.empty()) return writeTextFile(out_path, resultYaml(r));
+  if (!out_path.empty()) return writeTextFile(out_path, resultYaml(r), "--out");
   return kExitOk;
 }
 
@@ -299,7 +299,7 @@ int runCalibrate(const CalibrateOptions& o) {
                  cam->name);
   const std::map<BallColor, Vec3> truth = truthOf(config.vision.calibration);
   if (!o.measurements_out.empty()) {
-    if (const int rc = writeTextFile(o.measurements_out, measurementsYaml(collector.measurements(), truth)); rc != kExitOk)
+    if (const int rc = writeTextFile(o.measurements_out, measurementsYaml(collector.measurements(), truth), "--save-measurements"); rc != kExitOk)
       return rc;
   }
   CalibrationResult r;
@@ -315,7 +315,7 @@ int runCalibrate(const CalibrateOptions& o) {
   applyCalibration(*cam, r);
   if (const int rc = publishCalibration(o, config, cam->name, r); rc != kExitOk) return rc;
   if (o.out_path.empty()) return kExitOk;
-  if (const int rc = writeTextFile(o.out_path, writeConfigYaml(config)); rc != kExitOk) return rc;
+  if (const int rc = writeTextFile(o.out_path, writeConfigYaml(config), "--out"); rc != kExitOk) return rc;
   std::fputs(fmt::format("wrote {}: the configuration with camera {} calibrated (use --config {})\n", o.out_path,
                          cam->name, o.out_path)
                  .c_str(),

@@ -1,6 +1,10 @@
 #include "command_io.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 
 #include <spdlog/spdlog.h>
 
@@ -30,12 +34,28 @@ std::vector<std::string> seedOverride(int seed) {
   return {"sim.seed=" + std::to_string(seed)};
 }
 
-int writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) {
-    spdlog::error("--json {}: cannot write the file", path);
+int writeTextFile(const std::string& path, const std::string& text, std::string_view option) {
+  // Atomically: the text goes to a temporary file beside `path`, which is renamed over it only
+  // once every byte is written and flushed, so that a full disk or a kill mid-write leaves the
+  // previous file whole, never a truncated one.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  bool ok = false;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    ok = static_cast<bool>(out);
+    out.close();
+    ok = ok && static_cast<bool>(out);
+  }
+  std::error_code ec;
+  if (ok) {
+    std::filesystem::rename(tmp, path, ec);
+    ok = !ec;
+  }
+  if (!ok) {
+    std::filesystem::remove(tmp, ec);
+    spdlog::error("{} {}: cannot write the file{}", option, path, ec ? ": " + ec.message() : std::string());
     return kExitFailure;
   }
   return kExitOk;

@@ -3,6 +3,7 @@
 // own overrides, and write its JSON.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.hpp"
@@ -23,7 +24,9 @@ inline const std::vector<std::string> kSimCommandDefaults{"sim.preset=realistic"
 /// "sim.seed=S" for a --seed option, nothing for -1 (the configuration's own seed).
 std::vector<std::string> seedOverride(int seed);
 
-/// Writes `text` to `path` (a --json option); kExitOk, or kExitFailure after logging.
-int writeTextFile(const std::string& path, const std::string& text);
+/// Writes `text` to `path` atomically (a temporary file renamed over it); kExitOk, or
+/// kExitFailure after logging the error under `option`, the command-line option that named
+/// the path (--json, --out, ...).
+int writeTextFile(const std::string& path, const std::string& text, std::string_view option = "--json");
 
 } // namespace gk::app

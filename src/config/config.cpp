@@ -1236,6 +1236,11 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
   if (in.bad()) {
     throw ConfigError(path + ": error while reading the configuration file");
   }
+  // An empty file is a write cut short or the wrong file, not "the defaults" (those need no
+  // --config): refuse it rather than run on settings nobody chose.
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw ConfigError(path + ": the configuration file is empty (for the built-in defaults, give no --config)");
+  }
   if (text.size() > kMaxConfigBytes) {
     throw ConfigError(path + ": is larger than " + std::to_string(kMaxConfigBytes >> 20) +
                       " MiB, not a configuration (they are a few kB)");

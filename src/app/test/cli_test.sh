@@ -45,6 +45,21 @@ if [[ -r /proc/self/mem ]]; then
   check "an unreadable configuration is named" grep -q "/proc/self/mem: error while reading" "$tmp/err"
 fi
 
+# Outputs are written whole or not at all: a temporary file renamed over the old one, so
+# nothing is left behind, and a path that cannot be written is named with its option.
+echo '{"old": true}' >"$tmp/keep.json"
+"$gk" sim --shots 1 --quiet --json "$tmp/keep.json" >"$tmp/out" 2>"$tmp/err"
+check "--json over an old file exits 0" test $? -eq 0
+check "--json replaced the old file" grep -q '"shots"' "$tmp/keep.json"
+check "--json leaves no temporary file" test -z "$(ls "$tmp" | grep '\.tmp\.')"
+"$gk" sim --shots 1 --quiet --json "$tmp/no/such/dir/r.json" >"$tmp/out" 2>"$tmp/err"
+check "--json into a missing folder exits 1" test $? -eq 1
+check "--json into a missing folder is named" grep -q -- "--json $tmp/no/such/dir/r.json: cannot write" "$tmp/err"
+: >"$tmp/empty.yaml"
+"$gk" sim --shots 1 --config "$tmp/empty.yaml" >"$tmp/out" 2>"$tmp/err"
+check "an empty configuration exits 2" test $? -eq 2
+check "an empty configuration is named" grep -q "empty.yaml: the configuration file is empty" "$tmp/err"
+
 # A malformed option: exit 2.
 "$gk" sim --shots abc >"$tmp/out" 2>"$tmp/err"
 check "bad option exits 2" test $? -eq 2

@@ -137,6 +137,23 @@ TEST(Config, LoadsFileFromDisk) {
   std::filesystem::remove(path);
 }
 
+// An empty file is refused by name: a write cut short, not a wish for the defaults.
+TEST(Config, EmptyFileIsRefused) {
+  const std::string path = tempPath("empty.yaml");
+  std::ofstream(path) << "\n  \n";
+  EXPECT_TRUE([&]() -> ::testing::AssertionResult {
+    try {
+      loadConfig(path);
+    } catch (const ConfigError& e) {
+      if (std::string(e.what()).find(path + ": the configuration file is empty") != std::string::npos)
+        return ::testing::AssertionSuccess();
+      return ::testing::AssertionFailure() << e.what();
+    }
+    return ::testing::AssertionFailure() << "no ConfigError";
+  }());
+  std::filesystem::remove(path);
+}
+
 // A file larger than any configuration (a recording given by mistake, /dev/zero) is refused
 // after a bounded read, not read until memory runs out.
 TEST(Config, HugeFileIsRefusedAfterABoundedRead) {
