@@ -430,6 +430,31 @@ Decoded<CameraCalibration> decodeCalibration(const void* data, std::size_t size)
     out.error = fmt::format("calibration_t: rotation has determinant {:.6f}, not 1", c.result.R_WC.determinant());
     return out;
   }
+  // A determinant of 1 is not a rotation: a shear has it too. R^T R must be I.
+  const double skew = (c.result.R_WC.transpose() * c.result.R_WC - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (skew > 1e-6) {
+    out.error = fmt::format("calibration_t: rotation is not orthonormal (R^T R differs from I by {:.3g})", skew);
+    return out;
+  }
+  // The configuration's own ranges (camera.position, roll_deg, pitch_deg, yaw_deg): a
+  // message may not put a camera where a configuration could not.
+  constexpr double kMaxOffset = 10.0;  // m, camera.position's range
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(m->translation[i]) > kMaxOffset) {
+      out.error = fmt::format("calibration_t: camera position {} m on axis {} is outside -10..10 m", m->translation[i],
+                              "xyz"[i]);
+      return out;
+    }
+  if (m->translation[2] <= 0.0 || m->height < 0.0) {
+    out.error = fmt::format("calibration_t: camera at z = {} m, {} m above the ground plane: below the felt",
+                            m->translation[2], m->height);
+    return out;
+  }
+  if (std::abs(m->roll) > kPi + 1e-9 || std::abs(m->pitch) > kPi / 2.0 + 1e-9 || std::abs(m->yaw) > kPi + 1e-9) {
+    out.error = fmt::format("calibration_t: roll {} / pitch {} / yaw {} rad outside +-pi / +-pi/2 / +-pi", m->roll,
+                            m->pitch, m->yaw);
+    return out;
+  }
   c.result.p_WC = Vec3(m->translation[0], m->translation[1], m->translation[2]);
   c.result.plane_height = m->height;
   c.result.roll = m->roll;

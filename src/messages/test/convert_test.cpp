@@ -105,6 +105,34 @@ TEST(Messages, OtherTypesRoundTrip) {
   EXPECT_EQ(cd.value->result.pitch, 0.31);
 }
 
+// A calibration message may not put the camera where a configuration could not: far away,
+// underground, turned by absurd angles, or "rotated" by a shear of determinant 1 (issue 18 item 8).
+TEST(Messages, ImplausibleCalibrationIsRefused) {
+  const auto refused = [](const CalibrationResult& r, const std::string& why) {
+    const auto b = encodeCalibration("front", r, 4);
+    const Decoded<CameraCalibration> d = decodeCalibration(b.data(), b.size());
+    EXPECT_FALSE(d.value) << why;
+    EXPECT_NE(d.error.find(why), std::string::npos) << d.error;
+  };
+  CalibrationResult good;
+  good.p_WC = Vec3(-0.33, 0.0, 0.35);
+  good.plane_height = 0.35;
+  CalibrationResult r = good;
+  r.p_WC.x() = 1e300;
+  refused(r, "outside -10..10 m");
+  r = good;
+  r.p_WC.z() = -3.0;
+  refused(r, "below the felt");
+  r = good;
+  r.yaw = 1e10;
+  refused(r, "outside");
+  r = good;
+  r.R_WC << 1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0;  // a shear: determinant 1
+  refused(r, "not orthonormal");
+  const auto b = encodeCalibration("front", good, 4);
+  EXPECT_TRUE(decodeCalibration(b.data(), b.size()).value);
+}
+
 // Malformed input is refused with the reason, never a crash: truncations at every length,
 // random bytes, another type's bytes, an oversized buffer, bad values inside a valid encoding.
 TEST(Messages, MalformedIsRefused) {
