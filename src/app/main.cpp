@@ -17,6 +17,22 @@ namespace {
 // and their products (4 * samples, shots * balls) in an int.
 const CLI::Range kCountRange(1, 1000000);
 
+/// Options every command spells alike get the same checks, so that none ignores a value it
+/// cannot use (--seed -5, --jobs 0 and --json "" ran with exit 0): seeds 0..2^31-1, 1..256
+/// threads, and output paths that are not empty. Recursive over the sub-commands.
+void checkCommonOptions(CLI::App& app) {
+  const CLI::Validator not_empty(
+      [](std::string& path) { return path.empty() ? std::string("a file path, not an empty string") : std::string(); },
+      "PATH");
+  for (CLI::Option* o : app.get_options()) {
+    const std::string& name = o->get_name();
+    if (name == "--seed") o->check(CLI::Range(0, 2147483647));
+    if (name == "--jobs") o->check(CLI::Range(1, 256));
+    if (name == "--json" || name == "--out" || name == "--save-measurements") o->check(not_empty);
+  }
+  for (CLI::App* sub : app.get_subcommands({})) checkCommonOptions(*sub);
+}
+
 void addConfigOptions(CLI::App* cmd, gk::app::ConfigOptions& o) {
   cmd->add_option("--config", o.path, "YAML configuration file (default: built-in defaults = config/default.yaml)");
   cmd->add_option("--set", o.sets, "override one key, e.g. --set planner.outer_radius=0.2 (repeatable)")
@@ -229,6 +245,7 @@ int main(int argc, char** argv) {
   gk::app::ServoOptions servo;
   CLI::App* servo_cmd = gk::app::addServoCommand(app, servo);
 
+  checkCommonOptions(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

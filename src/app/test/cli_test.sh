@@ -60,6 +60,15 @@ check "--json into a missing folder is named" grep -q -- "--json $tmp/no/such/di
 check "an empty configuration exits 2" test $? -eq 2
 check "an empty configuration is named" grep -q "empty.yaml: the configuration file is empty" "$tmp/err"
 
+# Values an option cannot use are refused, not ignored (issue 18 item 12).
+for args in "--seed -5" "--jobs 0" "--json="; do
+  # shellcheck disable=SC2086
+  "$gk" sim --shots 1 --quiet $args >"$tmp/out" 2>"$tmp/err"
+  check "sim $args exits 2" test $? -eq 2
+done
+"$gk" bench planner --shots 1 --jobs 0 >"$tmp/out" 2>"$tmp/err"
+check "bench planner --jobs 0 exits 2" test $? -eq 2
+
 # A malformed option: exit 2.
 "$gk" sim --shots abc >"$tmp/out" 2>"$tmp/err"
 check "bad option exits 2" test $? -eq 2
