@@ -167,7 +167,9 @@ struct D435Renderer::Impl {
   struct BoxObj {
     double cos_h, sin_h;
     Vec2 center;
+    Vec2 velocity;    // m/s, frame W: the colour image draws it at center + velocity * row time
     Vec3 bmin, bmax;  // box frame: x along the heading, z up
+    Vec3 bmin_color, bmax_color;  // the same, swept over the colour exposure where it moves
     PixelRect rect[2];
     std::uint8_t material;
   };
@@ -455,6 +457,7 @@ struct D435Renderer::Impl {
     o.cos_h = std::cos(g.heading);
     o.sin_h = std::sin(g.heading);
     o.center = g.center;
+    o.velocity = g.velocity;
     o.bmin = Vec3(-g.half_extents.x(), -g.half_extents.y(), g.z_min);
     o.bmax = Vec3(g.half_extents.x(), g.half_extents.y(), g.height);
     o.material = material;
@@ -469,6 +472,30 @@ struct D435Renderer::Impl {
       std::array<Vec3, 8> corners_I;
       for (std::size_t k = 0; k < 8; ++k) corners_I[k] = imagers[i].X_IW * corners_W[k];
       o.rect[i] = projectedBounds(corners_I, imagers[i].K);
+    }
+    // A moving box is where it is at each colour row's instant (rowTime), swept over the row's
+    // exposure as the balls are: a hand hides the ball it goes with at every instant the
+    // colour image sees it. Its colour bounds span its place at the earliest and latest instants.
+    o.bmin_color = o.bmin;
+    o.bmax_color = o.bmax;
+    const double reach = maxOffset(1);
+    if (g.velocity.squaredNorm() > 0.0 && reach > 0.0) {
+      const double half = cfg.motion_samples > 1 ? 0.5 * cfg.color_exposure : 0.0;
+      const Vec2 lv(std::abs(o.cos_h * g.velocity.x() + o.sin_h * g.velocity.y()),
+                    std::abs(-o.sin_h * g.velocity.x() + o.cos_h * g.velocity.y()));
+      o.bmin_color -= Vec3(lv.x() * half, lv.y() * half, 0.0);
+      o.bmax_color += Vec3(lv.x() * half, lv.y() * half, 0.0);
+      const double s = std::max(0.0, reach - half);  // the row instants' farthest from t_exposure
+      const Vec3 shift(g.velocity.x() * s, g.velocity.y() * s, 0.0);
+      std::array<Vec3, 16> corners_I;
+      for (std::size_t k = 0; k < 16; ++k) {
+        const double lx = (k & 1u) ? o.bmax_color.x() : o.bmin_color.x();
+        const double ly = (k & 2u) ? o.bmax_color.y() : o.bmin_color.y();
+        const double lz = (k & 4u) ? o.bmax_color.z() : o.bmin_color.z();
+        const Vec3 c_W(o.center.x() + o.cos_h * lx - o.sin_h * ly, o.center.y() + o.sin_h * lx + o.cos_h * ly, lz);
+        corners_I[k] = imagers[1].X_IW * (c_W + ((k & 8u) ? shift : Vec3(-shift)));
+      }
+      o.rect[1] = projectedBounds(corners_I, imagers[1].K);
     }
     return o;
   }
@@ -729,8 +756,11 @@ struct D435Renderer::Impl {
       const std::uint16_t box_id = object_id++;
       const PixelRect& r = bx.rect[which];
       if (v < r.v0 || v > r.v1) continue;
-      const Vec2 rel = o.head<2>() - bx.center;
+      // A moving box (a hand) is drawn in colour where it is at this row's instant, as the balls are.
+      const Vec2 rel = o.head<2>() - (which == 1 ? Vec2(bx.center + tau_row * bx.velocity) : bx.center);
       const Vec3 lo(bx.cos_h * rel.x() + bx.sin_h * rel.y(), -bx.sin_h * rel.x() + bx.cos_h * rel.y(), o.z());
+      const Vec3& bmin = which == 1 ? bx.bmin_color : bx.bmin;
+      const Vec3& bmax = which == 1 ? bx.bmax_color : bx.bmax;
       for (int u = r.u0; u <= r.u1; ++u) {
         const Vec3 d = im.col_term[static_cast<std::size_t>(u)] + row;
         const Vec3 ld(bx.cos_h * d.x() + bx.sin_h * d.y(), -bx.sin_h * d.x() + bx.cos_h * d.y(), d.z());
@@ -741,11 +771,11 @@ struct D435Renderer::Impl {
         bool miss = false;
         for (int i = 0; i < 3 && !miss; ++i) {
           if (std::abs(ld[i]) < 1e-15) {
-            miss = lo[i] < bx.bmin[i] || lo[i] > bx.bmax[i];
+            miss = lo[i] < bmin[i] || lo[i] > bmax[i];
             continue;
           }
-          double ta = (bx.bmin[i] - lo[i]) / ld[i];
-          double tb = (bx.bmax[i] - lo[i]) / ld[i];
+          double ta = (bmin[i] - lo[i]) / ld[i];
+          double tb = (bmax[i] - lo[i]) / ld[i];
           if (ta > tb) std::swap(ta, tb);
           if (ta > t0) {
             t0 = ta;

@@ -324,9 +324,10 @@ std::vector<GroundBox> World::handBoxes() const {
     const double heading = m.hand_heading[i];
     const Vec2 back = -unitVector(heading);  // towards the thrower
     const Vec2 hand = b.p + back * 0.01;     // the palm is a little behind the ball's centre
-    boxes.push_back({hand, heading, {kHandHalfLength, kHandHalfWidth}, kHandTop, 0.0, BoxSurface::Skin});
+    // The hand goes with its ball until it lets go (and the forearm with it).
+    boxes.push_back({hand, heading, {kHandHalfLength, kHandHalfWidth}, kHandTop, 0.0, BoxSurface::Skin, b.v});
     boxes.push_back({hand + back * (kHandHalfLength + kArmHalfLength), heading, {kArmHalfLength, kArmHalfWidth}, kArmTop,
-                     kArmBottom, BoxSurface::Skin});
+                     kArmBottom, BoxSurface::Skin, b.v});
   }
   return boxes;
 }

@@ -28,6 +28,9 @@ struct GroundBox {
   double height = 0.0;  ///< Top, metres above the felt.
   double z_min = 0.0;   ///< Underside, metres above the felt.
   BoxSurface surface = BoxSurface::Plastic;
+  /// m/s, frame W: how fast it moves (a thrower's hand goes with its ball). The rendered
+  /// colour image draws it where it is at each row's instant, as it does the balls.
+  Vec2 velocity{0.0, 0.0};
 };
 
 /// The felt of one shot: its slope and its seam (sim.ball.felt_tilt_max_deg, seam_*).

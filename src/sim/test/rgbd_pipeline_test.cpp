@@ -119,6 +119,31 @@ TEST(RgbdCamera, BallUnderHandIsNotDetected) {
   EXPECT_EQ(cam.capture(Scene{&w.balls(), w.sceneBoxes(), 0.02135}, w.time(), 1).balls.size(), 1u);
 }
 
+// The hand goes with its ball: in a colour image exposed later than depth (hard's 8.3 ms,
+// and the rolling shutter's rows) the ball is still under the hand, which the colour image
+// draws at the same instant as the ball. Drawn at the depth instant, the hand left the
+// ball's front showing in colour over the hand's own depth, and the detector reported
+// that as the ball, 35 mm ahead of it, before its thrower let go.
+TEST(RgbdCamera, BallUnderMovingHandIsNotDetectedWhenColourIsLate) {
+  SimConfig sim;
+  sim.render.color_time_offset = 0.0083;
+  sim.render.color_readout = 0.015;
+  sim.render.motion_samples = 8;
+  RgbdCamera cam(CameraConfig{}, VisionConfig{}, sim, Rng(5));
+  for (const double speed : {2.0, 4.0, 6.0}) {
+    World w(sim, ArmConfig{}, false);
+    w.addBall(BallColor::Orange, {1.6, 0.1}, {-speed, 0.0}, 0.3, Vec2(-speed, 0.0), 0.2);
+    int found = 0;
+    for (int f = 0; f < 8; ++f) {
+      for (int i = 0; i < 17; ++i) w.step(0.001);
+      ASSERT_FALSE(w.handBoxes().empty());
+      ASSERT_GT(w.handBoxes().front().velocity.norm(), 0.5 * speed);
+      found += static_cast<int>(cam.capture(Scene{&w.balls(), w.sceneBoxes(), 0.02135}, w.time(), f).balls.size());
+    }
+    EXPECT_EQ(found, 0) << speed << " m/s";
+  }
+}
+
 } // namespace
 } // namespace gk
 
