@@ -468,7 +468,7 @@ int runSimLcm(const SimOptions& options, const Config& c) {
                    "late, so these saves may be pessimistic",
                    1000.0 * s.max_lag);
     if (!options.json_path.empty() && board.shots() > 0) {
-      if (const int w = writeTextFile(options.json_path, board.json(config)); w != kExitOk) rc = w;
+      if (const int w = writeTextFile(options.json_path, board.json(config, options.shots)); w != kExitOk) rc = w;
     }
   }
   if (!link.empty()) {

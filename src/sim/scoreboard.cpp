@@ -156,11 +156,13 @@ std::string Scoreboard::bandJson(const BandScore& b) {
                      b.min_speed, b.max_speed, b.balls, b.on_target, b.saves, b.saveRate(), lo, hi);
 }
 
-std::string Scoreboard::json(const Config& config) const {
+std::string Scoreboard::json(const Config& config, std::optional<int> shots_asked) const {
   const auto band = &Scoreboard::bandJson;
   std::string s = "{\n";
   s += fmt::format("  \"seed\": {},\n  \"preset\": \"{}\",\n  \"shots\": {},\n  \"balls\": {},\n", config.sim.seed,
                    choiceName(kSimPresetChoices, config.sim.preset), shots_, total_.balls);
+  if (shots_asked)
+    s += fmt::format("  \"shots_asked\": {},\n  \"complete\": {},\n", *shots_asked, shots_ >= *shots_asked);
   s += fmt::format("  \"on_target\": {},\n  \"saves\": {},\n  \"goals\": {},\n  \"deflected_in\": {},\n",
                    total_.on_target, total_.saves, goals_, deflected_in_);
   s += fmt::format("  \"save_rate\": {:.6f},\n", total_.saveRate());

@@ -1,6 +1,7 @@
 #pragma once
 /// Scores of a simulated match, by speed band, as a table and as JSON.
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,7 +58,9 @@ public:
   std::string table() const;
   /// The match as JSON: seed, counts, save rate, bands, timing settings, one entry per ball.
   /// Deterministic: the same shots give the same bytes.
-  std::string json(const Config& config) const;
+  /// With `shots_asked`, also "shots_asked" and "complete" (shots() reached it), for a run that
+  /// can be stopped before its end (sim --lcm on SIGINT), so that a cut-short JSON says so.
+  std::string json(const Config& config, std::optional<int> shots_asked = std::nullopt) const;
 
   /// One band as the JSON object `json` lists in "bands".
   static std::string bandJson(const BandScore& b);

@@ -43,6 +43,21 @@ TEST(Scoreboard, BandsReachSixMetresPerSecond) {
   EXPECT_EQ(s.bands()[3].balls, 0);
 }
 
+// A run stopped before its end says so in its JSON: the shots asked for and "complete": false.
+TEST(Scoreboard, JsonSaysWhenCutShort) {
+  Scoreboard s;
+  ShotResult r;
+  BallOutcome o;
+  o.release.speed = 2.0;
+  r.balls.push_back(o);
+  for (int i = 0; i < 3; ++i) s.add(r);
+  const Config c;
+  EXPECT_NE(s.json(c, 10).find("\"shots\": 3,\n  \"balls\": 3,\n  \"shots_asked\": 10,\n  \"complete\": false"),
+            std::string::npos);
+  EXPECT_NE(s.json(c, 3).find("\"complete\": true"), std::string::npos);
+  EXPECT_EQ(s.json(c).find("complete"), std::string::npos);  // a run that cannot be cut short says nothing
+}
+
 // Shots of one, two and three balls are scored apart, each ball in the entry of its shot's size.
 TEST(Scoreboard, ScoresShotsByBallCount) {
   Scoreboard s;
