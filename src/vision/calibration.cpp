@@ -265,6 +265,12 @@ CalibrationResult solveCalibration(const CalibrationMeasurements& m, const std::
     r.transformed_W[colour] = r.R_WC * c + r.p_WC;
     r.residual_W[colour] = r.transformed_W[colour] - truth.at(colour);
   }
+  // Whatever the input, never a NaN pose: a caller would write it out as a calibration.
+  if (!r.R_WC.allFinite() || !r.p_WC.allFinite() || !std::isfinite(r.plane_height) || !std::isfinite(r.roll) ||
+      !std::isfinite(r.pitch) || !std::isfinite(r.yaw))
+    throw CalibrationError(fmt::format("the solution is not finite (position {}, {}, {} m; roll {}, pitch {}, yaw {} "
+                                       "rad): the measurements do not fix the camera",
+                                       r.p_WC.x(), r.p_WC.y(), r.p_WC.z(), r.roll, r.pitch, r.yaw));
   return r;
 }
 

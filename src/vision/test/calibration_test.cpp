@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <string>
 
@@ -201,6 +203,12 @@ TEST(Calibration, DegenerateInputIsNamed) {
   CalibrationMeasurements bad_plane = good;
   bad_plane.planes[0].n = Vec3::Zero();
   EXPECT_NE(message(bad_plane, layout(cfg)).find("plane 1: "), std::string::npos);
+
+  // A true position that is not a number (a hand-edited measurements file): refused, never a
+  // NaN pose written out as a calibration.
+  std::map<Colour, Vec3> nan_truth = layout(cfg);
+  nan_truth[Colour::Blue].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(good, nan_truth).find("not finite"), std::string::npos) << message(good, nan_truth);
 }
 
 // The plane fit finds the felt among points with a third of clutter above it.
