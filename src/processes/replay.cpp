@@ -1,6 +1,7 @@
 #include "gk/processes/replay.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <fmt/format.h>
@@ -78,7 +79,9 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
     report.t_last = t;
     // The controller runs on the log's clock up to this event, as the arm process would have.
     // A gap of more than a minute (the logger paused, logs appended) is not simulated through.
-    if (!t_control || t - *t_control > 60.0) t_control = t;
+    // A jump either way (a flipped bit, a clock set back) restarts the controller's clock at
+    // the event, or one huge timestamp would leave every later event in its past.
+    if (!t_control || std::abs(t - *t_control) > 60.0) t_control = t;
     while (*t_control <= t) {
       const bool stale = !t_last_plan || *t_control - *t_last_plan > config.lcm.plan_timeout;
       bus.setTime(*t_control);
@@ -89,7 +92,14 @@ ReplayReport replayLog(const Config& config, LcmLogReader& log, ReplayOptions op
         ++report.unreachable;
       if (!options.arm_from_log) planner->armState(a.q_present, *t_control);
       bus.step(period);
-      *t_control += period;
+      const double next = *t_control + period;
+      // Beyond ~1e12 s a cycle of 1/1024 s is below the clock's resolution: t + period == t,
+      // and the loop would never end. Such a time is one cycle, then on to the next event.
+      if (!(next > *t_control)) {
+        *t_control = std::nextafter(t, std::numeric_limits<double>::infinity());
+        break;
+      }
+      *t_control = next;
     }
     if (e.channel == msg::kDetectionsChannel) {
       const msg::Decoded<DetectionFrame> d = msg::decodeDetections(e.data.data(), e.data.size());

@@ -239,6 +239,32 @@ TEST(Replay, PairsByTheWorldStatesFrameTime) {
   std::filesystem::remove(path);
 }
 
+// One flipped timestamp in a log (9e12 s, where 1/2000 s is below the clock's resolution) at
+// the fastest control rate: the replay ends, and the events after it run the controller again.
+TEST(Replay, HugeTimestampDoesNotStopTheClock) {
+  const std::string path = tempPath("huge_time.log");
+  lcm_eventlog_t* log = lcm_eventlog_create(path.c_str(), "w");
+  ArmStatus s;
+  const auto status = [&](double t) {
+    const std::int64_t utime = std::llround(t * 1e6);
+    const std::vector<std::uint8_t> a = msg::encodeArmStatus(s, t, utime);
+    writeEvent(log, utime, msg::kArmStatusChannel, a.data(), a.size());
+  };
+  for (int k = 0; k < 10; ++k) status(1.8e9 + k * 0.01);
+  status(9.0e12);
+  for (int k = 10; k < 20; ++k) status(1.8e9 + k * 0.01);
+  lcm_eventlog_destroy(log);
+  Config config;
+  config.arm.control_rate = 2000.0;
+  LcmLogReader reader(path);
+  const ReplayReport r = replayLog(config, reader);
+  EXPECT_EQ(r.arm_status, 21);
+  // 0.09 s at 2000 Hz in each of the two stretches (181 cycles each), and one at the jump.
+  EXPECT_GE(r.cycles, 360);
+  EXPECT_LE(r.cycles, 366);
+  std::filesystem::remove(path);
+}
+
 // A log cut short replays what it holds and says where it ends.
 TEST(Replay, CutShortLogReportsWhereAndKeepsWhatCameBefore) {
   const std::string path = recordSession("cut.log");
