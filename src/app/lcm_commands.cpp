@@ -22,6 +22,7 @@
 #include "gk/processes/arm_node.hpp"
 #include "gk/processes/peer_watch.hpp"
 #include "gk/processes/planner_node.hpp"
+#include "gk/processes/recording_pace.hpp"
 #include "gk/processes/replay.hpp"
 #include "gk/processes/sim_server.hpp"
 #include "gk/processes/vision_node.hpp"
@@ -31,22 +32,26 @@
 namespace gk::app {
 namespace {
 
-/// Sleeps, in slices of at most 0.1 s so that a stop signal ends it.
-void sleepFor(double seconds) {
-  while (seconds > 0.0 && !stopRequested()) {
+/// Sleeps, in slices of at most 0.1 s so that a stop signal (or `stop`, when given) ends it.
+void sleepFor(double seconds, const std::atomic<bool>* stop = nullptr) {
+  while (seconds > 0.0 && !stopRequested() && !(stop && *stop)) {
     const double slice = std::min(seconds, 0.1);
     std::this_thread::sleep_for(std::chrono::duration<double>(slice));
     seconds -= slice;
   }
 }
 
-/// Frames of a recording, paced as they were recorded and restamped onto the wall clock.
-int visionFromSource(const VisionOptions& o, const Config& config, VisionNode& node, FrameSource& source) {
+/// Frames of a recording, paced as they were recorded and restamped onto the wall clock,
+/// until the recording ends, --seconds are up, a stop signal, or `stop` (set by the thread
+/// that runs the arm, so that it can join this one at once).
+int visionFromSource(const VisionOptions& o, const Config& config, VisionNode& node, FrameSource& source,
+                     const std::atomic<bool>* stop = nullptr) {
+  // A jump in the recording's timestamps of more than a second is played on without the wait.
+  RecordingPace pace(1.0 / config.camera.rate, 1.0);
   const double start = epochSeconds();
-  std::optional<double> t_first;
   RgbdFrame frame;
   std::string message;
-  while (!stopRequested() && !timeUp(o.process, start)) {
+  while (!stopRequested() && !timeUp(o.process, start) && !(stop && *stop)) {
     const FrameStatus s = source.next(frame, message);
     if (s == FrameStatus::EndOfStream) {
       spdlog::info("--bag {}: end of the recording", o.bag);
@@ -56,9 +61,15 @@ int visionFromSource(const VisionOptions& o, const Config& config, VisionNode& n
       spdlog::error("--bag {}: {}", o.bag, message);
       return kExitFailure;
     }
-    if (!t_first) t_first = frame.t_exposure;
-    const double t_wall = start + (frame.t_exposure - *t_first);
-    sleepFor(t_wall - epochSeconds());
+    const RecordingPace::Step step = pace.next(frame.t_exposure);
+    if (step.jump)
+      spdlog::warn("--bag {}: frame {}'s timestamp jumps {:.3f} s from the one before; played on without the wait",
+                   o.bag, frame.frame_number, *step.jump);
+    const double t_wall = start + step.offset;
+    // Never past --seconds: the wait ends where the run does.
+    const double until = o.process.seconds > 0.0 ? std::min(t_wall, start + o.process.seconds) : t_wall;
+    sleepFor(until - epochSeconds(), stop);
+    if (timeUp(o.process, start) || (stop && *stop)) break;
     frame.t_exposure = t_wall;
     frame.camera = config.camera.name;
     node.process(frame);
@@ -266,12 +277,13 @@ int runAll(const RunOptions& o) {
   // The camera's thread: frames at their recorded pace through the detector; detections
   // are published into the in-process LCM (lcm_publish is thread-safe).
   std::atomic<bool> camera_done{false};
+  std::atomic<bool> camera_stop{false};
   std::atomic<int> camera_rc{kExitOk};
   std::thread camera([&] {
     VisionOptions vo;
     vo.process = o.process;
     vo.bag = o.bag;
-    camera_rc = visionFromSource(vo, *config, *vision, *source);
+    camera_rc = visionFromSource(vo, *config, *vision, *source, &camera_stop);
     camera_done = true;
   });
   // The control thread (this one): messages to the planner and the arm, then a control cycle.
@@ -285,6 +297,9 @@ int runAll(const RunOptions& o) {
     if (s.code == ArmStatusCode::BusError) spdlog::error("servo bus: {}", s.bus.detail);
     awaitCycle(t_next, period);
   }
+  // The arm's loop is over: the camera's thread stops now (within a frame), not when its
+  // recording would next have paced a frame, so the arm parks and lets go at once.
+  camera_stop = true;
   camera.join();
   spinLcm(*bus, 0.0);
   const VisionNode::Stats& v = vision->stats();

@@ -2,7 +2,7 @@
 gk_module(NAME processes SOURCES planner_node.cpp arm_node.cpp vision_node.cpp sim_server.cpp lcm_log.cpp replay.cpp peer_watch.cpp
           DEPS gk::config gk::planner gk::arm gk::vision gk::sim gk::dynamixel gk::messages PkgConfig::LCM PRIVATE_DEPS spdlog::spdlog fmt::fmt)
 # The arm node is tested on the simulator's servo model.
-gk_test(NAME processes_test SOURCES test/planner_node_test.cpp test/arm_node_test.cpp test/replay_test.cpp test/vision_node_test.cpp test/peer_watch_test.cpp
+gk_test(NAME processes_test SOURCES test/planner_node_test.cpp test/arm_node_test.cpp test/replay_test.cpp test/vision_node_test.cpp test/peer_watch_test.cpp test/recording_pace_test.cpp
         DEPS gk::processes gk::sim)
 
 if(GK_BUILD_TESTS)
