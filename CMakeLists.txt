@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(box2d REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 if(GK_BUILD_TESTS)
   enable_testing()

@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libbox2d-dev
+  # nlohmann's JSON: the syntax check every --json file passes before it is written.
+  nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   liblz4-dev libopencv-dev libpcl-dev
   # LCM (the processes' transport, lcm-gen for the message types, lcm-logger/-logplayer/-spy);

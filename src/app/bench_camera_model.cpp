@@ -130,7 +130,7 @@ int runBenchCameraModel(const BenchCameraModelOptions& options) {
                        num(c.tolerance), c.factor, c.pass);
     }
     j += fmt::format("], \"failed\": {}}}\n", failed);
-    if (const int rc = writeTextFile(options.json_path, j); rc != kExitOk) return rc;
+    if (const int rc = writeJsonFile(options.json_path, j); rc != kExitOk) return rc;
   }
   return kExitOk;
 }

@@ -161,7 +161,7 @@ int runBenchDetectionModel(const BenchDetectionModelOptions& options) {
                      o.frames_per_sequence);
     if (rendered) j += "  \"rendered\": " + statsJson(*rendered) + ",\n";
     j += "  \"model\": " + statsJson(model) + "\n}\n";
-    return writeTextFile(options.json_path, j);
+    return writeJsonFile(options.json_path, j);
   }
   return kExitOk;
 }

@@ -227,7 +227,7 @@ int runBenchPlanner(const BenchPlannerOptions& options) {
     j += fmt::format("  \"prediction_p90_mm\": {{\"seed\": {}, \"kalman\": {}}},\n", errors(es, p90), errors(ek, p90));
     j += fmt::format("  \"prediction_balls\": {}\n", errors(es, count));
     j += "}\n";
-    return writeTextFile(options.json_path, j);
+    return writeJsonFile(options.json_path, j);
   }
   return kExitOk;
 }

@@ -350,7 +350,7 @@ int runBenchVision(const BenchVisionOptions& options) {
       j += "}";
     }
     j += "\n  ]\n}\n";
-    return writeTextFile(options.json_path, j);
+    return writeJsonFile(options.json_path, j);
   }
   return kExitOk;
 }

@@ -1,5 +1,7 @@
 #include "command_io.hpp"
 
+#include "gk/common/json.hpp"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -59,6 +61,17 @@ int writeTextFile(const std::string& path, const std::string& text, std::string_
     return kExitFailure;
   }
   return kExitOk;
+}
+
+int writeJsonFile(const std::string& path, const std::string& json, std::string_view option) {
+  // Every --json file is checked before it is written: a NaN or an unescaped quote is this
+  // program's error, said here, never an invalid file for the user's tools to choke on.
+  if (const std::optional<std::string> error = jsonSyntaxError(json)) {
+    spdlog::error("{} {}: not written: the JSON this command made is invalid ({}); please report it", option, path,
+                  *error);
+    return kExitFailure;
+  }
+  return writeTextFile(path, json, option);
 }
 
 } // namespace gk::app

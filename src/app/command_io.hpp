@@ -29,4 +29,7 @@ std::vector<std::string> seedOverride(int seed);
 /// the path (--json, --out, ...).
 int writeTextFile(const std::string& path, const std::string& text, std::string_view option = "--json");
 
+/// writeTextFile for JSON: refuses (kExitFailure, logged) a text that is not valid JSON.
+int writeJsonFile(const std::string& path, const std::string& json, std::string_view option = "--json");
+
 } // namespace gk::app

@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "command_io.hpp"
+#include "gk/common/json.hpp"
 #include "commands.hpp"
 #include "gk/config/config.hpp"
 #include "gk/planner/kalman_tracker.hpp"
@@ -201,17 +202,18 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
   }
   if (!options.json_path.empty()) {
     std::string tracks;
-    for (const std::string& path : options.track_paths) tracks += fmt::format("{}\"{}\"", tracks.empty() ? "" : ", ", path);
-    std::string j = fmt::format("{{\n  \"track\": \"{}\",\n  \"tracks\": [{}],\n  \"samples\": {},\n  "
-                                "\"surface_decel\": {:.4f},\n  \"horizons\": [",
-                                name, tracks, samples, kalman.surfaceDecel());
+    for (const std::string& path : options.track_paths) tracks += (tracks.empty() ? "" : ", ") + jsonString(path);
+    std::string j = fmt::format("{{\n  \"track\": {},\n  \"tracks\": [{}],\n  \"samples\": {},\n  "
+                                "\"surface_decel\": {},\n  \"horizons\": [",
+                                jsonString(name), tracks, samples, jsonNumber(kalman.surfaceDecel(), 4));
+    // A track's values of 1.7e308 give errors of inf: null in the JSON, not "inf".
     for (std::size_t h = 0; h < nh; ++h) {
-      j += fmt::format(R"({}{{"horizon_s": {:.4f}, "scored": {}, "seed_rms_mm": {:.3f}, "kalman_rms_mm": {:.3f}}})",
-                       h ? ", " : "", options.horizons[h], err_seed[h].size(), 1000.0 * rms(err_seed[h]),
-                       1000.0 * rms(err_kalman[h]));
+      j += fmt::format(R"({}{{"horizon_s": {}, "scored": {}, "seed_rms_mm": {}, "kalman_rms_mm": {}}})", h ? ", " : "",
+                       jsonNumber(options.horizons[h], 4), err_seed[h].size(), jsonNumber(1000.0 * rms(err_seed[h]), 3),
+                       jsonNumber(1000.0 * rms(err_kalman[h]), 3));
     }
     j += "]\n}\n";
-    return writeTextFile(options.json_path, j);
+    return writeJsonFile(options.json_path, j);
   }
   return kExitOk;
 }

@@ -379,7 +379,7 @@ int runReplay(const ReplayOptions& o) {
     rc = kExitUsage;
   }
   if (!o.json_path.empty())
-    if (const int w = writeTextFile(o.json_path, replayJson(r)); w != kExitOk) rc = w;
+    if (const int w = writeJsonFile(o.json_path, replayJson(r)); w != kExitOk) rc = w;
   return rc;
 }
 
@@ -483,7 +483,7 @@ int runSimLcm(const SimOptions& options, const Config& c) {
                    "late, so these saves may be pessimistic",
                    1000.0 * s.max_lag);
     if (!options.json_path.empty() && board.shots() > 0) {
-      if (const int w = writeTextFile(options.json_path, board.json(config, options.shots)); w != kExitOk) rc = w;
+      if (const int w = writeJsonFile(options.json_path, board.json(config, options.shots)); w != kExitOk) rc = w;
     }
   }
   if (!link.empty()) {

@@ -142,7 +142,7 @@ int runSim(const SimOptions& options) {
                          played, seconds, jobs, seconds > 0.0 ? played / (seconds * jobs) : 0.0)
                  .c_str(),
              stdout);
-  if (!options.json_path.empty()) return writeTextFile(options.json_path, board.json(config));
+  if (!options.json_path.empty()) return writeJsonFile(options.json_path, board.json(config));
   return kExitOk;
 }
 

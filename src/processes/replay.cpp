@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "gk/arm/controller.hpp"
+#include "gk/common/json.hpp"
 #include "gk/messages/convert.hpp"
 #include "gk/planner/planner.hpp"
 #include "gk/sim/sim_servo_bus.hpp"
@@ -23,21 +24,6 @@ bool samePlan(const ReplayDecision& d, const Plan& logged) {
          std::abs(t.paddle.theta - d.paddle.theta) < 1e-6;
 }
 
-/// A string as the inside of a JSON string literal.
-std::string jsonEscape(const std::string& in) {
-  std::string out;
-  for (const char c : in) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
 
 } // namespace
 
@@ -197,7 +183,7 @@ std::string replayJson(const ReplayReport& r) {
   out += "  \"decisions\": [\n";
   for (std::size_t i = 0; i < r.decisions.size(); ++i) {
     const ReplayDecision& d = r.decisions[i];
-    out += fmt::format("    {{\"t\": {:.6f}, \"camera\": \"{}\", \"frame\": {}, \"target\": {}", d.t, jsonEscape(d.camera),
+    out += fmt::format("    {{\"t\": {:.6f}, \"camera\": {}, \"frame\": {}, \"target\": {}", d.t, jsonString(d.camera),
                        d.frame_number, d.has_target ? "true" : "false");
     if (d.has_target)
       out += fmt::format(", \"ball\": {}, \"x\": {:.9f}, \"y\": {:.9f}, \"theta\": {:.9f}, \"t_arrival\": {:.6f}", d.ball_id,

@@ -40,6 +40,15 @@ awk 'BEGIN { print "t,x,y"; for (k = 0; k < 60; k++) { t = k / 60; s = 2 * t - 0
 check "eval-prediction exits 0" test $? -eq 0
 check "eval-prediction prints horizons" grep -q "200 ms" "$tmp/out"
 check "eval-prediction JSON" grep -q '"kalman_rms_mm"' "$tmp/ep.json"
+# A track whose path holds a quote and a backslash still gives valid JSON (issue 18 item 9).
+cp "$tmp/track.csv" "$tmp/a\"b\\c.csv"
+"$gk" eval-prediction --track "$tmp/a\"b\\c.csv" --json "$tmp/ep_q.json" >"$tmp/out" 2>"$tmp/err"
+check "eval-prediction with a quote in the path exits 0" test $? -eq 0
+if command -v python3 >/dev/null; then
+  check "eval-prediction with a quote in the path writes valid JSON" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); assert d["track"].endswith("a\"b\\c.csv"), d["track"]' "$tmp/ep_q.json"
+fi
 # On a noise-free rolling ball the filter's model is exact: its 300 ms error is below the constant-speed line's.
 if command -v python3 >/dev/null; then
   check "kalman beats the line on a decelerating ball" python3 -c '
