@@ -64,6 +64,10 @@ void validate(const CameraConfig& camera, const VisionConfig& vision) {
   checkPositive(d.merge_distance, "merge_distance", true);
   checkPositive(d.prune_distance, "prune_distance", true);
   checkPositive(d.min_coverage, "min_coverage", true);
+  if (d.depth_refit_iterations < 0) throw std::invalid_argument("detector.depth_refit_iterations must not be negative");
+  checkPositive(d.depth_refit_band, "depth_refit_band", false);
+  checkPositive(d.smear_variance_scale, "smear_variance_scale", true);
+  if (!std::isfinite(d.depth_refit_floor)) throw std::invalid_argument("detector.depth_refit_floor must be finite");
   if (!(d.min_color_fill >= 0.0 && d.min_color_fill <= 1.0))
     throw std::invalid_argument("detector.min_color_fill must be within 0..1");
   if (!(d.min_inlier_ratio >= 0.0 && d.min_inlier_ratio <= 1.0))
@@ -119,7 +123,7 @@ struct BallDetector::Impl {
     if (!usable(frame, error)) return out;
     detail::PixelCounts counts;
     pixels(frame, counts);
-    objects.run(blobs, frame.depth_scale, frame.frame_number, out.balls, trace);
+    objects.run(blobs, frame.depth_scale, frame.frame_number, out.balls, trace, &frame.depth);
     if (trace) {
       trace->points_in_volume = counts.points_in_volume;
       trace->colored_points = counts.colored_points;

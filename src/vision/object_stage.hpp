@@ -42,7 +42,7 @@ public:
 
   /// Appends the frame's detections to `out`; fills the trace's prototypes and RANSAC count.
   void run(const BlobList& blobs, double depth_scale, std::int64_t frame_number, std::vector<Detection>& out,
-           DetectorTrace* trace);
+           DetectorTrace* trace, const DepthImage* depth = nullptr);
 
 private:
   struct Proto {
@@ -55,9 +55,9 @@ private:
     bool dominated = false;  ///< A larger prototype of its colour is within prune_distance.
   };
   static void updateCentroid(Proto& p);
-  /// RMS spread of the points about their centroid across the line of sight from
+  /// RMS spread of `points` about their centroid across the line of sight from
   /// `viewpoint`, over a whole ball's r / sqrt(2).
-  double coverage(const Proto& p, const Vec3& viewpoint) const;
+  double coverage(const std::vector<Vec3>& points, const Vec3& viewpoint) const;
 
   CameraConfig camera_;
   DetectorConfig config_;
@@ -65,7 +65,14 @@ private:
   Iso3 X_CW_;
   std::vector<Proto> pool_;  ///< Reused: its vectors keep their capacity between frames.
   std::size_t count_ = 0;
+  /// The ball's own depth points around centre c_W (world, metres): every valid depth pixel
+  /// within `margin` across the line of sight of the sphere's outline and within `band` of
+  /// its surface, above `floor` metres of world height. Into window_.
+  void depthWindow(const DepthImage& depth, double depth_scale, const Vec3& c_W, double margin, double band,
+                   double floor);
   RansacScratch scratch_;
+  std::vector<Vec3> window_;
+  std::vector<Vec3> front_;
   std::vector<Vec3> inliers_;
 };
 

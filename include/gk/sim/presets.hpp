@@ -100,6 +100,14 @@ inline constexpr std::string_view kMeasuredDetector[] = {
     "vision.detector.range_noise_reject=0.045",
     "vision.detector.lateral_noise_px=0.0",
     "vision.detector.lateral_depth_fraction=0.7",
+    // Balls blurred by the exposure (issue 16 item 1): the felt seen through the colour
+    // smear is not held against the fit, the centre is refitted on the ball's own depth
+    // (centred at mid-exposure), spheres in the felt are dropped and the covariance widens
+    // along the smear (bench detection-model, docs/physics.md).
+    "vision.detector.ignore_points_behind=true",
+    "vision.detector.depth_refit_iterations=2",
+    "vision.detector.min_center_height=0.0",
+    "vision.detector.smear_variance_scale=0.15",
 };
 /// `world`'s own settings, then the measured renderer's, the detection model fitted to it
 /// and the detector's belief of it, then `colour`'s.
