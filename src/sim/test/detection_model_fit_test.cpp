@@ -91,6 +91,36 @@ TEST(DetectionModelFit, Deterministic) {
   }
 }
 
+// Fast balls close to the rendered D435 are found and centred at mid-exposure with an honest covariance (issue 16 item 1).
+TEST(RenderedDetector, FindsBlurredNearBallsAtMidExposure) {
+  DetectionStatsOptions o;
+  o.range_edges = {0.5, 0.75};
+  o.speed_edges = {4.0, 6.0};
+  o.sequences_per_cell = 60;
+  o.frames_per_sequence = 8;
+  o.seed = 3;
+  const auto measure = [&](const Config& config) {
+    RgbdCamera rgbd(config.camera, config.vision, config.sim, Rng::stream(o.seed, 1));
+    return measureDetections(config, rgbd, o);
+  };
+  const DetectionStats blur = measure(realistic());
+  // The report's acceptance and centre (the keys realistic sets off): the smear is lost.
+  const DetectionStats plain = measure(loadConfigFromString(
+      "", "realistic",
+      {"sim.preset=realistic", "vision.detector.ignore_points_behind=false", "vision.detector.depth_refit_iterations=0",
+       "vision.detector.min_center_height=-10", "vision.detector.smear_variance_scale=0"}));
+  const DetectionBin& b = blur.bins.at(0);
+  const DetectionBin& p = plain.bins.at(0);
+  ASSERT_GT(b.counted, 150);
+  EXPECT_LT(p.recall(), 0.85);
+  EXPECT_GT(b.recall(), 0.95);
+  EXPECT_GT(std::abs(p.biasAlong()), 0.0045);  // metres: the colour mask's lead
+  EXPECT_LT(std::abs(b.biasAlong()), 0.0035);
+  EXPECT_GT(p.nisRatio(), 2.0);
+  EXPECT_NEAR(b.nisRatio(), 1.0, 0.5);
+  EXPECT_LE(blur.false_positives, plain.false_positives);
+}
+
 // With the ideal preset's camera model every fitted term is off: no blur misses, N pixels average as independent ones.
 TEST(DetectionModelFit, IdealTermsAreOff) {
   const CameraModelConfig ideal;

@@ -186,6 +186,28 @@ TEST(Detector, FindsThreeBallsWithTheirColours) {
   for (const Detection& b : d.balls) EXPECT_GT(b.quality, 0.6);
 }
 
+// The blur keys (realistic's) leave still balls found where they were; a centre below min_center_height is dropped.
+TEST(Detector, BlurKeysKeepStillBallsAndDropCentresBelowTheFelt) {
+  const CameraConfig camera;
+  VisionConfig blur;
+  blur.detector.ignore_points_behind = true;
+  blur.detector.depth_refit_iterations = 2;
+  blur.detector.min_center_height = 0.0;
+  blur.detector.smear_variance_scale = 0.15;
+  BallDetector plain(camera, VisionConfig{}), det(camera, blur);
+  const synth::Scene s = threeBalls();
+  const RgbdFrame f = render(camera, s, 7, 3);
+  const DetectionFrame a = plain.detect(f), b = det.detect(f);
+  ASSERT_EQ(a.balls.size(), 3u);
+  ASSERT_EQ(b.balls.size(), 3u);
+  EXPECT_LT(errorTo(s, b.balls[0]), 0.002);  // 0.6 m, refitted on its depth
+  EXPECT_LT(errorTo(s, b.balls[1]), 0.004);  // 1.3 m, refitted
+  EXPECT_EQ(b.balls[2].p_W, a.balls[2].p_W);  // 2.4 m: beyond depth_refit_max_range
+  VisionConfig high = blur;
+  high.detector.min_center_height = 0.03;  // above every centre (a radius up)
+  EXPECT_TRUE(BallDetector(camera, high).detect(f).balls.empty());
+}
+
 // At 0.5-1 m the sphere fit's centre is within 3 mm RMS; the centroid option sits about
 // 2r/3 nearer the camera (depth pixels sample the visible cap evenly in the image).
 TEST(Detector, SphereFitRemovesTheCentroidBias) {
@@ -366,6 +388,9 @@ TEST(Detector, RejectsUnusableSettings) {
                std::invalid_argument);
   EXPECT_THROW(BallDetector(camera, with([](DetectorConfig& d) { d.ball_radius = 0.0; })), std::invalid_argument);
   EXPECT_THROW(BallDetector(camera, with([](DetectorConfig& d) { d.min_points = 2; })), std::invalid_argument);
+  EXPECT_THROW(BallDetector(camera, with([](DetectorConfig& d) { d.depth_refit_band = 0.0; })), std::invalid_argument);
+  EXPECT_THROW(BallDetector(camera, with([](DetectorConfig& d) { d.smear_variance_scale = -1.0; })),
+               std::invalid_argument);
   CameraConfig bad = camera;
   bad.depth.fx = -1.0;
   EXPECT_THROW(BallDetector(bad, VisionConfig{}), std::invalid_argument);
