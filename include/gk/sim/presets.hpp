@@ -78,13 +78,16 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).
     "sim.camera_model.min_depth_pixels=38",
     "sim.camera_model.min_depth_pixels_width=3",
-    // Recall of the 2-6 m/s balls at 2-2.5 m, where blur misses (in pixels) are few: 1 ms.
-    "sim.camera_model.reach_blur_time=0.001",
+    // Recall of the 2-6 m/s balls at 2-2.5 m, where blur misses (in pixels) are few: 0.8 ms
+    // (refitted to the blur-aware detector, issue 16 item 1).
+    "sim.camera_model.reach_blur_time=0.0008",
     "sim.camera_model.lateral_noise_px=0.0",
     "sim.camera_model.lateral_depth_fraction=0.7",
     "sim.camera_model.blur_exposure=0.00645",
-    "sim.camera_model.miss_blur_half_px=26",
-    "sim.camera_model.miss_blur_width_px=4",
+    // The blur-aware detector (kMeasuredDetector) loses a blurred ball only beyond ~34 px of
+    // smear (0.5 m at 6 m/s is 30 px); the report's lost half of them at 26.
+    "sim.camera_model.miss_blur_half_px=34",
+    "sim.camera_model.miss_blur_width_px=5",
     "sim.camera_model.miss_blur_correlation=0.4",
 };
 
