@@ -108,7 +108,7 @@ vision:
     ignore_points_behind: false  # inlier ratio and coverage over the points not behind the fitted centre (a blurred ball's smear over the felt)
     depth_refit_iterations: 0  # refits of the centre on the ball's own depth pixels around the fit, whatever their colour; 0 = none
     depth_refit_band: 0.01  # m, from the sphere's surface, of the refit's depth points
-    depth_refit_floor: 0.005  # m, world height below which the refit takes a point for the felt
+    felt_height: 0.005  # m, world height below which ignore_points_behind and the refit take a point for the felt
     depth_refit_max_range: 1.5  # m, camera depth beyond which the refit is not made
     min_center_height: -10.0  # m, world height below which a fitted centre is dropped
     smear_variance_scale: 0.0  # covariance reported: this * the points' lateral variance beyond a still ball's r^2 / 4, along their principal axis

@@ -67,7 +67,7 @@ void validate(const CameraConfig& camera, const VisionConfig& vision) {
   if (d.depth_refit_iterations < 0) throw std::invalid_argument("detector.depth_refit_iterations must not be negative");
   checkPositive(d.depth_refit_band, "depth_refit_band", false);
   checkPositive(d.smear_variance_scale, "smear_variance_scale", true);
-  if (!std::isfinite(d.depth_refit_floor)) throw std::invalid_argument("detector.depth_refit_floor must be finite");
+  if (!std::isfinite(d.felt_height)) throw std::invalid_argument("detector.felt_height must be finite");
   if (!(d.min_color_fill >= 0.0 && d.min_color_fill <= 1.0))
     throw std::invalid_argument("detector.min_color_fill must be within 0..1");
   if (!(d.min_inlier_ratio >= 0.0 && d.min_inlier_ratio <= 1.0))

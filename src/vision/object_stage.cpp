@@ -140,19 +140,25 @@ void ObjectStage::run(const BlobList& blobs, double depth_scale, std::int64_t fr
     // a far ball's noisy surface still counts as a sphere.
     const double z = (X_CW_ * a.centroid_W).z();
     const double threshold = std::max(config_.ransac_threshold, config_.ransac_threshold_rms * depthRms(camera_, z));
-    const RansacSphere best = ransacSphere(a.points_W, r, threshold, config_.ransac_iterations, viewpoint, rng, scratch_);
+    RansacSphere best = ransacSphere(a.points_W, r, threshold, config_.ransac_iterations, viewpoint, rng, scratch_);
     double ratio = static_cast<double>(best.inliers) / static_cast<double>(a.points_W.size());
     const double fill = static_cast<double>(a.colored) / static_cast<double>(a.pixels);
     const std::vector<Vec3>* kept = &a.points_W;
     bool ball = best.found && ratio >= config_.min_inlier_ratio && coverage(a.points_W, viewpoint) >= config_.min_coverage;
     if (!ball && best.found && config_.ignore_points_behind) {
-      // The points that can be the ball: none behind its centre. The felt a blurred ball's
-      // colour smears over is, by a ball radius at least.
+      // The points that can be the ball: none behind its centre (the felt a blurred ball's
+      // colour smears over is, by a ball radius at least) and none on the felt.
       const Vec3 u = (best.center - viewpoint).normalized();
       const double limit = (best.center - viewpoint).dot(u) + threshold;
       front_.clear();
       for (const Vec3& q : a.points_W)
-        if ((q - viewpoint).dot(u) <= limit) front_.push_back(q);
+        if ((q - viewpoint).dot(u) <= limit && q.z() >= config_.felt_height) front_.push_back(q);
+      // Nor the felt around it (the colour, exposed at another instant, may lie on the felt
+      // in front of the ball): the sphere is sought again on what is left.
+      if (front_.size() >= static_cast<std::size_t>(config_.min_points)) {
+        const RansacSphere again = ransacSphere(front_, r, threshold, config_.ransac_iterations, viewpoint, rng, scratch_);
+        if (again.found) best = again;
+      }
       if (front_.size() >= static_cast<std::size_t>(config_.min_points)) {
         ratio = static_cast<double>(best.inliers) / static_cast<double>(front_.size());
         ball = ratio >= config_.min_inlier_ratio && coverage(front_, viewpoint) >= config_.min_coverage;
@@ -172,7 +178,7 @@ void ObjectStage::run(const BlobList& blobs, double depth_scale, std::int64_t fr
       // Refine on the winner's inliers; keep the winner if Gauss-Newton fails.
       inliers_.clear();
       const double lo = std::max(0.0, r - threshold), hi = r + threshold;
-      for (const Vec3& p : a.points_W) {
+      for (const Vec3& p : *kept) {
         const double d2 = (p - best.center).squaredNorm();
         if (d2 >= lo * lo && d2 <= hi * hi) inliers_.push_back(p);
       }
@@ -184,7 +190,7 @@ void ObjectStage::run(const BlobList& blobs, double depth_scale, std::int64_t fr
       const bool near = (X_CW_ * d.p_W).z() <= config_.depth_refit_max_range;
       for (int it = 0; depth != nullptr && near && it < config_.depth_refit_iterations; ++it) {
         depthWindow(*depth, depth_scale, d.p_W, config_.depth_refit_band, std::max(threshold, config_.depth_refit_band),
-                    config_.depth_refit_floor);
+                    config_.felt_height);
         if (window_.size() < static_cast<std::size_t>(config_.min_points)) break;
         if (!fitSphereKnownRadius(window_, r, d.p_W, c, rms)) break;
         d.p_W = c;

@@ -217,20 +217,20 @@ struct DetectorConfig {
   /// fraction of the per-pixel depth RMS (depthRms), per axis, on top of lateral_noise_px.
   double lateral_depth_fraction = 0.0;
   int ransac_seed = 1;              ///< RANSAC samples are seeded per frame from this and the frame number.
-  /// A ball blurred by the exposure smears its colour over the felt behind its path, whose
+  /// A ball blurred by the exposure smears its colour over the felt around its path, whose
   /// depth points are no part of it: with this, a prototype that fails the inlier ratio or
-  /// the coverage is tested again on only the points not behind the fitted centre (by more
-  /// than the inlier band), so that the felt seen through the smear no longer fails the
-  /// fit. false = every point (the report's).
+  /// the coverage is fitted and tested again on only the points not behind the fitted
+  /// centre (by more than the inlier band) nor below felt_height, so that the felt seen
+  /// through the smear no longer fails the fit. false = every point (the report's).
   bool ignore_points_behind = false;
   /// Refits of the centre on the ball's own depth, not its colour's: every valid depth pixel
   /// within depth_refit_band of the fitted sphere's surface (and outline), above
-  /// depth_refit_floor, whatever its colour pixel shows. The depth footprint of a ball moving
+  /// felt_height, whatever its colour pixel shows. The depth footprint of a ball moving
   /// through the exposure is centred on its mid-exposure place; the colour mask, exposed at
   /// another instant (rolling shutter, colour-depth offset), is not. 0 = none.
   int depth_refit_iterations = 0;
   double depth_refit_band = 0.01;    ///< Metres from the sphere's surface a depth point may be.
-  double depth_refit_floor = 0.005;  ///< Metres, world height below which a point is the felt.
+  double felt_height = 0.005;  ///< Metres, world height below which a point is the felt (blur keys).
   /// Metres of camera depth beyond which the centre is not refitted: there the depth noise
   /// moves the footprint more than the blur does.
   double depth_refit_max_range = 1.5;
@@ -286,7 +286,8 @@ struct DetectorConfig {
     v.value("depth_refit_iterations", depth_refit_iterations, Range{0, 10},
             "refits of the centre on the ball's own depth pixels around the fit, whatever their colour; 0 = none");
     v.value("depth_refit_band", depth_refit_band, Range{0.001, 0.1}, "m, from the sphere's surface, of the refit's depth points");
-    v.value("depth_refit_floor", depth_refit_floor, Range{-1.0, 1.0}, "m, world height below which the refit takes a point for the felt");
+    v.value("felt_height", felt_height, Range{-1.0, 1.0},
+            "m, world height below which ignore_points_behind and the refit take a point for the felt");
     v.value("depth_refit_max_range", depth_refit_max_range, Range{0.0, 20.0}, "m, camera depth beyond which the refit is not made");
     v.value("min_center_height", min_center_height, Range{-10.0, 10.0}, "m, world height below which a fitted centre is dropped");
     v.value("smear_variance_scale", smear_variance_scale, Range{0.0, 10.0},
