@@ -341,6 +341,7 @@ sim:
     miss_blur_half_px: 0.0  # px of blur at which half the balls are missed (logistic); 0 = off
     miss_blur_width_px: 3.0  # px, scale of the blur-miss logistic
     miss_blur_correlation: 0.0  # lag-1 correlation of blur misses
+    blur_offset_weight: 1.0  # fraction of the colour-depth offset's lengthening of the blur time that costs recall
 
   # rendered D435: scene colours, lighting and depth artefacts
   render:

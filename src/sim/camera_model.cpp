@@ -78,7 +78,7 @@ DetectionCamera::DetectionCamera(const CameraConfig& camera, const VisionConfig&
   if (model_.blur_exposure > 0.0) {
     color_offset_ = colourTimeOffset(sim);
     color_readout_ = sim.render.color_readout;
-    blur_time_ = model_.blur_exposure + std::abs(color_offset_);
+    blur_time_ = model_.blur_exposure + model_.blur_offset_weight * std::abs(color_offset_);
   }
 }
 
@@ -167,7 +167,8 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
       if (color_readout_ > 0.0 && color_offset_ != 0.0) {
         const double v = true_camera_.color.project(X_color_W_true_ * c_W).y();
         const double row = color_readout_ * (v / (true_camera_.color.height - 1.0) - 0.5);
-        blur_time = std::max(0.0, model_.blur_exposure + std::abs(color_offset_ + row) - std::abs(row));
+        blur_time = std::max(0.0, model_.blur_exposure +
+                                      model_.blur_offset_weight * (std::abs(color_offset_ + row) - std::abs(row)));
       }
       const double blur_px = balls[i].v.norm() * blur_time * camera_.depth.fx / c_C.z();
       const double mb = 1.0 / (1.0 + std::exp(-(blur_px - model_.miss_blur_half_px) / model_.miss_blur_width_px));

@@ -169,6 +169,12 @@ struct CameraModelConfig {
   double miss_blur_width_px = 3.0;  ///< Pixels, the logistic's scale [realistic: 4].
   /// Lag-1 correlation of blur misses (a chain of their own, like miss_correlation's) [realistic: 0.4].
   double miss_blur_correlation = 0.0;
+  /// The fraction of the colour-depth offset's lengthening of the blur time (blur_exposure's
+  /// |offset + row| - |row|) that still costs the detector recall: 1 = all of it (the
+  /// report's detector, which takes the depth under the colour mask); the blur-aware
+  /// detector (vision.detector.ignore_points_behind, the depth refit) recovers most of it
+  /// [realistic: fitted, docs/physics.md].
+  double blur_offset_weight = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -196,6 +202,8 @@ struct CameraModelConfig {
             "px of blur at which half the balls are missed (logistic); 0 = off");
     v.value("miss_blur_width_px", miss_blur_width_px, Range{0.01, 1000.0}, "px, scale of the blur-miss logistic");
     v.value("miss_blur_correlation", miss_blur_correlation, Range{0.0, 0.99}, "lag-1 correlation of blur misses");
+    v.value("blur_offset_weight", blur_offset_weight, Range{0.0, 1.0},
+            "fraction of the colour-depth offset's lengthening of the blur time that costs recall");
   }
 };
 

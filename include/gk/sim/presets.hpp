@@ -88,6 +88,9 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     // smear (0.5 m at 6 m/s is 30 px); the report's lost half of them at 26.
     "sim.camera_model.miss_blur_half_px=34",
     "sim.camera_model.miss_blur_width_px=5",
+    // Of the colour-depth offset's lengthening of the blur time, the blur-aware detector
+    // still loses to 0.4 (hard's 8.3 ms offset: recall of 4-6 m/s balls within 1 m).
+    "sim.camera_model.blur_offset_weight=0.4",
     "sim.camera_model.miss_blur_correlation=0.4",
 };
 
