@@ -105,6 +105,13 @@ vision:
     range_noise_reject: 0.0  # covariance reported: m, range error beyond which the fit fails (the variance is the normal's truncated there); 0 = none
     lateral_depth_fraction: 0.0  # covariance reported: across the line of sight, this * depth RMS per axis on top of lateral_noise_px
     ransac_seed: 1  # seed of RANSAC sampling
+    ignore_points_behind: false  # inlier ratio and coverage over the points not behind the fitted centre (a blurred ball's smear over the felt)
+    depth_refit_iterations: 0  # refits of the centre on the ball's own depth pixels around the fit, whatever their colour; 0 = none
+    depth_refit_band: 0.01  # m, from the sphere's surface, of the refit's depth points
+    felt_height: 0.005  # m, world height below which ignore_points_behind and the refit take a point for the felt
+    depth_refit_max_range: 1.5  # m, camera depth beyond which the refit is not made
+    min_center_height: -10.0  # m, world height below which a fitted centre is dropped
+    smear_variance_scale: 0.0  # covariance reported: this * the points' lateral variance beyond a still ball's r^2 / 4, along their principal axis
 
   # extrinsic calibration: ground planes and three balls at known places
   calibration:
@@ -334,6 +341,7 @@ sim:
     miss_blur_half_px: 0.0  # px of blur at which half the balls are missed (logistic); 0 = off
     miss_blur_width_px: 3.0  # px, scale of the blur-miss logistic
     miss_blur_correlation: 0.0  # lag-1 correlation of blur misses
+    blur_offset_weight: 1.0  # fraction of the colour-depth offset's lengthening of the blur time that costs recall
 
   # rendered D435: scene colours, lighting and depth artefacts
   render:
