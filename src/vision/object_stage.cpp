@@ -158,8 +158,6 @@ void ObjectStage::run(const BlobList& blobs, double depth_scale, std::int64_t fr
       if (front_.size() >= static_cast<std::size_t>(config_.min_points)) {
         const RansacSphere again = ransacSphere(front_, r, threshold, config_.ransac_iterations, viewpoint, rng, scratch_);
         if (again.found) best = again;
-      }
-      if (front_.size() >= static_cast<std::size_t>(config_.min_points)) {
         ratio = static_cast<double>(best.inliers) / static_cast<double>(front_.size());
         ball = ratio >= config_.min_inlier_ratio && coverage(front_, viewpoint) >= config_.min_coverage;
         kept = &front_;
