@@ -336,6 +336,7 @@ sim:
     depth_subpixel_knee: 0.5  # m, range up to which the subpixel is camera.subpixel
     depth_noise_correlation_px: 0.0  # px, depth noise correlation: a ball's N pixels average as 1 + N / (4 pi l^2); 0 = independent
     range_reject: 0.0  # m, a centre with a larger range error is missed; 0 = off
+    range_bias: 0.0  # range sigmas by which the centre is drawn nearer the camera; 0 = unbiased
     lateral_depth_fraction: 0.0  # lateral noise = this * depth RMS * |range draw| per axis, on top of lateral_noise_px; 0 = off
     blur_exposure: 0.0  # s, exposure for blur = speed * this * fx / z px; 0 = off
     miss_blur_half_px: 0.0  # px of blur at which half the balls are missed (logistic); 0 = off
@@ -365,7 +366,11 @@ sim:
     depth_noise_in_disparity: false  # noise on the disparity (true) or on z (false)
     depth_subpixel_slope: 0.0  # px of disparity RMS per m of range beyond depth_subpixel_knee, on top of camera.subpixel
     depth_subpixel_knee: 0.5  # m, range up to which the subpixel is camera.subpixel
+    depth_subpixel_incidence: 0.0  # px of disparity RMS per unit of sec(incidence) - 1, on top of the subpixel; 0 = none
+    depth_incidence_max_deg: 72.0  # deg, incidence beyond which depth_subpixel_incidence stops growing
     depth_noise_correlation_px: 0.0  # px, Gaussian correlation of the depth noise; 0 = independent pixels
+    depth_static_subpixel: 0.0  # px of disparity RMS of the fixed-pattern depth error, the same every frame; 0 = none
+    depth_static_correlation_px: 1.45  # px, Gaussian blur of the fixed-pattern depth error
     disparity_step: 0.0  # px, disparity quantisation step; 0 = none
     hole_probability: 0.005  # probability of a lone random depth hole per pixel
     hole_cluster_rate: 0.0  # clusters of depth holes per million pixels

@@ -211,7 +211,8 @@ DetectionFrame DetectionCamera::capture(const Scene& scene, double t_exposure, s
     }
     // The detector's fit fails where the depth noise moved it far: a miss, not a bad centre.
     if (model_.range_reject > 0.0 && std::abs(e_range) > model_.range_reject) continue;
-    const Vec3 noisy_C = c_C + ray * e_range + across1 * e1 + across2 * e2;
+    // The fit's own lean towards the camera, on the centres it keeps.
+    const Vec3 noisy_C = c_C + ray * (e_range - model_.range_bias * sigma_range) + across1 * e1 + across2 * e2;
     Detection d{balls[i].color, X_WC_ * noisy_C, visible};
     // The covariance the real detector would attach: its belief (vision.detector), not the
     // noise drawn here (the simulated truth, sim.camera_model), and at the centre it found,

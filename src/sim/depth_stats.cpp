@@ -63,6 +63,28 @@ bool fitPlane(const std::vector<double>& xs, const std::vector<double>& ys, cons
   return true;
 }
 
+// fitPlane, refitted twice without the pixels beyond 4 RMS of the last fit; `use` flags
+// those kept, `rms` is their residual RMS. False if singular.
+bool fitClipped(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
+                std::vector<char>& use, Plane& p, double& rms) {
+  use.assign(zs.size(), 1);
+  for (int iter = 0; iter < 3; ++iter) {
+    if (!fitPlane(xs, ys, zs, use, p)) return false;
+    double s2 = 0.0;
+    int m = 0;
+    for (std::size_t k = 0; k < zs.size(); ++k) {
+      if (!use[k]) continue;
+      const double r = zs[k] - p.at(xs[k], ys[k]);
+      s2 += r * r;
+      ++m;
+    }
+    rms = std::sqrt(s2 / std::max(m, 1));
+    if (iter == 2) break;
+    for (std::size_t k = 0; k < zs.size(); ++k) use[k] = std::abs(zs[k] - p.at(xs[k], ys[k])) <= 4.0 * rms;
+  }
+  return true;
+}
+
 // 4-connected components of the holes (depth 0) of `d`: each pixel's component size, 0 where valid.
 std::vector<int> holeClusterSizes(const DepthImage& d) {
   const int W = d.width, H = d.height;
@@ -185,10 +207,10 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
   const int bw = W / B, bh = H / B;
   std::vector<int> block_bin(static_cast<std::size_t>(bw * bh), -1);  // -1: not smooth
   std::vector<double> block_z(block_bin.size(), 0.0), block_inc(block_bin.size(), 0.0);
-  std::vector<double> res(n, kNaN);
-  std::vector<double> xs, ys, zs;
-  std::vector<char> use;
-  std::vector<std::size_t> idx;
+  std::vector<double> res(n, kNaN), res1(n, kNaN);
+  std::vector<double> xs, ys, zs, xs1, ys1, zs1;
+  std::vector<char> use, use1;
+  std::vector<std::size_t> idx, idx1;
   for (int by = 0; by < bh; ++by) {
     for (int bx = 0; bx < bw; ++bx) {
       xs.clear();
@@ -214,28 +236,9 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
         }
       }
       if (step || static_cast<double>(zs.size()) < o.min_valid * B * B) continue;
-      use.assign(zs.size(), 1);
       Plane p;
       double rms = 0.0;
-      bool ok = true;
-      for (int iter = 0; iter < 3 && ok; ++iter) {
-        if (!fitPlane(xs, ys, zs, use, p)) {
-          ok = false;
-          break;
-        }
-        double s2 = 0.0;
-        int m = 0;
-        for (std::size_t k = 0; k < zs.size(); ++k) {
-          if (!use[k]) continue;
-          const double r = zs[k] - p.at(xs[k], ys[k]);
-          s2 += r * r;
-          ++m;
-        }
-        rms = std::sqrt(s2 / std::max(m, 1));
-        if (iter == 2) break;
-        for (std::size_t k = 0; k < zs.size(); ++k) use[k] = std::abs(zs[k] - p.at(xs[k], ys[k])) <= 4.0 * rms;
-      }
-      if (!ok) continue;
+      if (!fitClipped(xs, ys, zs, use, p, rms)) continue;
       const double zmed = median(zs);
       if (rms > o.max_rms_factor * intelDepthSigma(zmed, 0.08, fx, o.baseline)) continue;
       const auto it = std::upper_bound(o.bin_edges.begin(), o.bin_edges.end(), zmed);
@@ -250,6 +253,26 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
       block_inc[bi] = std::acos(std::min(1.0, std::abs(p.a * xc + p.b * yc + p.c) / (nn * rr))) * 180.0 / std::numbers::pi;
       for (std::size_t k = 0; k < zs.size(); ++k)
         if (use[k]) res[idx[k]] = zs[k] - p.at(xs[k], ys[k]);
+      // The second frame's residual about its own plane, on the pixels the first one kept.
+      if (two) {
+        xs1.clear();
+        ys1.clear();
+        zs1.clear();
+        idx1.clear();
+        for (std::size_t k = 0; k < zs.size(); ++k) {
+          const double z1 = zOf(*frames[1], idx[k]);
+          if (!use[k] || z1 <= 0.0) continue;
+          xs1.push_back(xs[k]);
+          ys1.push_back(ys[k]);
+          zs1.push_back(z1);
+          idx1.push_back(idx[k]);
+        }
+        Plane p1;
+        double rms1 = 0.0;
+        if (static_cast<double>(zs1.size()) >= o.min_valid * B * B && fitClipped(xs1, ys1, zs1, use1, p1, rms1))
+          for (std::size_t k = 0; k < zs1.size(); ++k)
+            if (use1[k]) res1[idx1[k]] = zs1[k] - p1.at(xs1[k], ys1[k]);
+      }
     }
   }
   const auto binAt = [&](int u, int v) {
@@ -287,7 +310,7 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
   out.frames = static_cast<int>(frames.size());
   out.bins.resize(nbins);
   struct Acc {
-    double r2 = 0, rr = 0, rp = 0, d2 = 0, dd = 0, dp = 0;
+    double r2 = 0, rr = 0, rp = 0, d2 = 0, dd = 0, dp = 0, s00 = 0, s01 = 0, s11 = 0;
     std::int64_t nr = 0, nd = 0;
     std::vector<double> z, inc;
   };
@@ -307,6 +330,11 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
       if (!std::isnan(res[i])) {
         a.r2 += static_cast<double>(res[i]) * res[i];
         ++a.nr;
+        if (two && !std::isnan(res1[i])) {
+          a.s01 += res[i] * res1[i];
+          a.s00 += res[i] * res[i];
+          a.s11 += res1[i] * res1[i];
+        }
       }
       if (!std::isnan(dif[i])) {
         a.d2 += static_cast<double>(dif[i]) * dif[i];
@@ -340,6 +368,7 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
     s.lag1 = a.rp > 0 ? a.rr / a.rp : nan;
     s.sigma_temporal = a.nd > 0 ? std::sqrt(a.d2 / static_cast<double>(a.nd) / 2.0) : nan;
     s.lag1_temporal = a.dp > 0 ? a.dd / a.dp : nan;
+    s.static_fraction = a.s00 > 0 && a.s11 > 0 ? a.s01 / std::sqrt(a.s00 * a.s11) : nan;
     s.sigma_formula = a.z.empty() ? nan : intelDepthSigma(s.z_median, 0.08, fx, o.baseline);
     const double sig = two ? s.sigma_temporal : s.sigma_plane;
     s.subpixel_effective = a.z.empty() ? nan : 0.08 * sig / s.sigma_formula;
@@ -508,6 +537,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
     CameraConfig cam = camera;
     SimConfig sc = sim;
     const double inc = real.bins[b].incidence_deg;
+    const std::string name = camera.name;
     wallScene(cam, sc, real.bins[b].z_median * std::cos(inc * std::numbers::pi / 180.0), inc);
     // kPairs pairs of frames, so that the rendered figures' own sampling error (correlated
     // noise has few independent samples in a narrow band) stays well inside the tolerances.
@@ -515,6 +545,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
     double w = 0.0;
     for (int k = 0; k < kPairs; ++k) {
       DepthBinStats one;
+      cam.name = name + "/" + std::to_string(k);  // each pair its own camera: its own fixed pattern
       const DepthStats r = twoFrames(cam, sc, empty, seed, 100 + b + 1000 * static_cast<std::uint64_t>(k), o,
                                      real.bins[b].z_median, &one);
       if (k == 0) acc = one;
@@ -523,6 +554,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
         const auto sq = [](double x) { return x * x; };
         if (k == 0) {
           acc.sigma_plane = acc.sigma_temporal = acc.sigma_patch = acc.lag1 = acc.lag1_temporal = 0.0;
+          acc.static_fraction = 0.0;
           acc.blocks = 0;
           acc.patches = 0;
         }
@@ -531,6 +563,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
         acc.sigma_patch += one.patches > 0 ? n * sq(one.sigma_patch) : 0.0;
         acc.lag1 += n * one.lag1;
         acc.lag1_temporal += n * one.lag1_temporal;
+        acc.static_fraction += n * one.static_fraction;
         acc.blocks += one.blocks;
         acc.patches += one.patches;
         w += n;
@@ -552,6 +585,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
       acc.sigma_patch = acc.patches > 0 ? std::sqrt(acc.sigma_patch / w) : std::numeric_limits<double>::quiet_NaN();
       acc.lag1 /= w;
       acc.lag1_temporal /= w;
+      acc.static_fraction /= w;
       acc.subpixel_effective = 0.08 * acc.sigma_temporal / acc.sigma_formula;
     }
     s = acc;
@@ -604,6 +638,7 @@ std::vector<DepthStatCheck> compareDepthStats(const DepthStats& real, const Dept
     add("sigma_temporal_mm", r.z_median, 1e3 * r.sigma_temporal, 1e3 * s.sigma_temporal, 0.25, false);
     add("lag1", r.z_median, r.lag1, s.lag1, 0.25, false);
     add("lag1_temporal", r.z_median, r.lag1_temporal, s.lag1_temporal, 0.25, false);
+    add("static_fraction", r.z_median, r.static_fraction, s.static_fraction, 0.25, false);
     if (r.patches > 0) add("sigma_patch_mm", r.z_median, 1e3 * r.sigma_patch, 1e3 * s.sigma_patch, 1.5, true);
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();

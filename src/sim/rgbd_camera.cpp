@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -223,6 +224,11 @@ struct D435Renderer::Impl {
   static constexpr int kTileBits = 10;
   static constexpr int kTile = 1 << kTileBits;
   std::vector<float> noise_tile;
+  // The fixed-pattern depth error, one unit-variance value per depth pixel (empty: none).
+  std::vector<float> static_noise;
+  // sec θ - 1 of each depth pixel's surface (incidence(); zeros unless depth_subpixel_incidence).
+  std::vector<float> depth_sec;
+  std::vector<float> inv_depth;  // incidence()'s scratch: 1 / true depth, 0 where nothing is hit
   std::vector<float> row_bgr;      // one colour row before noise, DN
   std::vector<float> row_alpha;    // colour: the front surface's coverage over the exposure (1 unless a moving ball)
   std::vector<std::uint8_t> row_bg_mat;  // and what a partly covering ball lets through
@@ -276,7 +282,9 @@ struct D435Renderer::Impl {
     depth_k = cfg.depth_noise_scale * depthRms(camera, 1.0);
     if (cfg.hole_cluster_mean_pixels < cfg.hole_cluster_min_pixels)
       throw std::invalid_argument("sim.render.hole_cluster_mean_pixels must be at least hole_cluster_min_pixels");
-    if (cfg.depth_noise_correlation_px > 0.0) makeNoiseTile(static_cast<std::uint64_t>(sim.seed));
+    if (cfg.depth_noise_correlation_px > 0.0)
+      noise_tile = correlatedTile(static_cast<std::uint64_t>(sim.seed), 0x44455054484E4F49ull,  // "DEPTHNOI"
+                                  cfg.depth_noise_correlation_px);
     fB = camera.depth.fx * camera.baseline;
 
     const std::size_t n = static_cast<std::size_t>(camera.depth.width) * static_cast<std::size_t>(camera.depth.height);
@@ -285,6 +293,23 @@ struct D435Renderer::Impl {
     depth_id.resize(n);
     depth_drop.resize(n);
     depth_noise.resize(n);
+    depth_sec.assign(n, 0.0f);
+    if (cfg.depth_subpixel_incidence > 0.0) inv_depth.resize(n);
+    if (cfg.depth_subpixel_incidence > 0.0 && !cfg.depth_noise_in_disparity)
+      throw std::invalid_argument("sim.render.depth_subpixel_incidence needs sim.render.depth_noise_in_disparity");
+    if (cfg.depth_static_subpixel > 0.0) {
+      if (!cfg.depth_noise_in_disparity)
+        throw std::invalid_argument("sim.render.depth_static_subpixel needs sim.render.depth_noise_in_disparity");
+      // One camera's pattern: from the run's seed and the camera's name, so that cameras differ.
+      std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
+      for (const char ch : camera.name) h = (h ^ static_cast<unsigned char>(ch)) * 0x100000001b3ull;
+      const std::vector<float> tile =
+          correlatedTile(static_cast<std::uint64_t>(sim.seed) ^ h, 0x5354415449434E4Full,  // "STATICNO"
+                         cfg.depth_static_correlation_px);
+      static_noise.resize(n);
+      const std::size_t W = static_cast<std::size_t>(camera.depth.width), T = kTile, mask = T - 1;
+      for (std::size_t i = 0; i < n; ++i) static_noise[i] = tile[((i / W) & mask) * T + ((i % W) & mask)];
+    }
     const std::size_t w = static_cast<std::size_t>(std::max(camera.depth.width, camera.color.width));
     row_t.resize(w);
     row_mat.resize(w);
@@ -349,11 +374,10 @@ struct D435Renderer::Impl {
     }
   }
 
-  // White noise (from the run's seed) blurred by a Gaussian of depth_noise_correlation_px,
-  // periodic so that windows may wrap, rescaled to unit variance. A frame costs a copy of a
-  // window; a 1024 x 1024 tile has room for ~3000 independent 20-pixel patches per axis pair.
-  void makeNoiseTile(std::uint64_t seed) {
-    const double sb = cfg.depth_noise_correlation_px;
+  // White noise (from the seed and stream) blurred by a Gaussian of `sb` pixels, periodic so
+  // that windows may wrap, rescaled to unit variance. A frame costs a copy of a window; a
+  // 1024 x 1024 tile has room for ~3000 independent 20-pixel patches per axis pair.
+  std::vector<float> correlatedTile(std::uint64_t seed, std::uint64_t stream, double sb) const {
     const int rad = static_cast<int>(std::ceil(4.0 * sb));
     std::vector<float> kern(static_cast<std::size_t>(2 * rad + 1));
     for (int k = -rad; k <= rad; ++k)
@@ -361,7 +385,7 @@ struct D435Renderer::Impl {
     const std::size_t T = kTile;
     const std::size_t n = T * T;
     std::vector<float> white(n), tmp(n);
-    Rng rng = Rng::stream(seed, 0x44455054484E4F49ull);  // "DEPTHNOI"
+    Rng rng = Rng::stream(seed, stream);
     for (std::size_t i = 0; i < n; i += 4) {  // n is a multiple of 4
       const std::uint64_t r = rng.next();
       for (std::size_t j = 0; j < 4; ++j) white[i + j] = normal_table[(r >> (16 * j)) & (kNormalTable - 1)];
@@ -374,19 +398,20 @@ struct D435Renderer::Impl {
           acc += kern[static_cast<std::size_t>(k + rad)] * white[v * T + ((u + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask)];
         tmp[v * T + u] = acc;
       }
-    noise_tile.assign(n, 0.0f);
+    std::vector<float> tile(n, 0.0f);
     for (int k = -rad; k <= rad; ++k) {
       const float w = kern[static_cast<std::size_t>(k + rad)];
       for (std::size_t v = 0; v < T; ++v) {
         const float* src = tmp.data() + ((v + T + static_cast<std::size_t>(k + static_cast<int>(T))) & mask) * T;
-        float* dst = noise_tile.data() + v * T;
+        float* dst = tile.data() + v * T;
         for (std::size_t u = 0; u < T; ++u) dst[u] += w * src[u];
       }
     }
     double sum_sq = 0.0;
-    for (const float x : noise_tile) sum_sq += static_cast<double>(x) * static_cast<double>(x);
+    for (const float x : tile) sum_sq += static_cast<double>(x) * static_cast<double>(x);
     const float scale = static_cast<float>(1.0 / std::sqrt(sum_sq / static_cast<double>(n)));
-    for (float& x : noise_tile) x *= scale;
+    for (float& x : tile) x *= scale;
+    return tile;
   }
 
   // depth_noise from the tile: a window at a random offset, random sign.
@@ -800,6 +825,57 @@ struct D435Renderer::Impl {
     }
   }
 
+  // depth_sec: sec θ - 1 of each pixel's surface, θ the angle between its normal and the line
+  // of sight, capped at depth_incidence_max_deg. The normal comes from the true depth itself
+  // (a plane in inverse depth, 1/z = a x + b y + c, has normal (a, b, c) and n . (x, y, 1) =
+  // 1/z), its gradient from the neighbour whose inverse depth is closer, so that it serves
+  // felt, walls, boxes and balls alike and does not reach across an edge. Branch-free floats
+  // over the interior, so that it vectorises; the image's border pixels take 0.
+  void incidence() {
+    const int W = camera.depth.width, H = camera.depth.height;
+    const std::size_t uW = static_cast<std::size_t>(W);
+    const float fx = static_cast<float>(camera.depth.fx), fy = static_cast<float>(camera.depth.fy);
+    const float cx = static_cast<float>(camera.depth.cx), cy = static_cast<float>(camera.depth.cy);
+    const float sec_max = static_cast<float>(1.0 / std::cos(cfg.depth_incidence_max_deg * std::numbers::pi / 180.0));
+    constexpr float kBig = 1e30f;  // true depths beyond this are no hit (inf)
+    const std::size_t n = depth_t.size();
+    float* __restrict w = inv_depth.data();
+    const float* __restrict t = depth_t.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const float ti = t[i];
+      const float safe = ti < kBig ? ti : 1.0f;  // no hit (inf): 0 below, by selection
+      const float inv = 1.0f / safe;             // unconditional: a conditional one would not vectorise
+      w[i] = ti < kBig ? inv : 0.0f;
+    }
+    float* __restrict out = depth_sec.data();
+    std::fill(depth_sec.begin(), depth_sec.end(), 0.0f);
+    for (int v = 1; v + 1 < H; ++v) {
+      const std::size_t row = static_cast<std::size_t>(v) * uW;
+      const float y = (static_cast<float>(v) - cy) / fy;
+      const float y2 = y * y + 1.0f;
+      const float* __restrict wc = w + row;
+      const float* __restrict wu = wc - uW;
+      const float* __restrict wd = wc + uW;
+      float* __restrict o = out + row;
+      for (int u = 1; u + 1 < W; ++u) {
+        // Of each pair of neighbours the one whose inverse depth is closer: across an edge
+        // (or into nothing, 1/z = 0) the step is far larger than along a surface. Float
+        // selections only, so that the loop vectorises.
+        const float c0 = wc[u];
+        const float gr = wc[u + 1] - c0, gl = c0 - wc[u - 1], gd = wd[u] - c0, gup = c0 - wu[u];
+        const float gx = std::fabs(gl) < std::fabs(gr) ? gl : gr;
+        const float gy = std::fabs(gup) < std::fabs(gd) ? gup : gd;
+        const float x = (static_cast<float>(u) - cx) / fx;
+        const float a = gx * fx, b = gy * fy;
+        const float wi = c0 > 0.0f ? c0 : 1.0f;
+        const float c = wi - a * x - b * y;
+        const float sec = std::sqrt((a * a + b * b + c * c) * (x * x + y2)) / wi;
+        const float excess = (sec < sec_max ? sec : sec_max) - 1.0f;
+        o[u] = c0 > 0.0f ? excess : 0.0f;
+      }
+    }
+  }
+
   void renderDepth(Rng& rng, Rng& bits, DepthImage& out) {
     const int W = camera.depth.width;
     const int H = camera.depth.height;
@@ -809,6 +885,7 @@ struct D435Renderer::Impl {
       castRow(0, v, depth_t.data() + off, depth_mat.data() + off, depth_id.data() + off, row_shade.data());
     }
     std::fill(depth_drop.begin(), depth_drop.end(), std::uint8_t{0});
+    if (cfg.depth_subpixel_incidence > 0.0) incidence();
 
     // Right-imager occlusion. The left (reference) pixel u of depth z is at u - fB/z in
     // the right image; it is hidden there when a pixel to its right lands at or left of
@@ -927,11 +1004,17 @@ struct D435Renderer::Impl {
       const float inv_step = quantise ? 1.0f / step : 0.0f;
       const float qsel = quantise ? 1.0f : 0.0f;
       constexpr float kFar = 1000.0f;  // metres: no hit (inf) computes as this, then is dropped
+      // The fixed pattern: its own per-pixel values, or the frame's noise times 0 (so that one loop serves both).
+      const bool fixed = !static_noise.empty();
+      const float* __restrict fp = fixed ? static_noise.data() : e;
+      const float sf = fixed ? static_cast<float>(cfg.depth_static_subpixel) : 0.0f;
+      const float s2 = static_cast<float>(cfg.depth_noise_scale * cfg.depth_subpixel_incidence);
+      const float* __restrict sec = depth_sec.data();
       for (std::size_t i = 0; i < n; ++i) {
         const float z = tz[i] < kFar ? tz[i] : kFar;
         const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
         const float beyond = zk > 0.0f ? zk : 0.0f;
-        const float dn = fb / z + (s0 + s1 * beyond) * e[i];
+        const float dn = fb / z + (s0 + s1 * beyond + s2 * sec[i]) * e[i] + sf * fp[i];
         // Round to the nearest step by truncation (dn >= 0 where it matters; negative
         // disparities truncate to 0 and are dropped).
         const float q = static_cast<float>(static_cast<int>(dn * inv_step + 0.5f)) * step;

@@ -122,7 +122,7 @@ struct CameraModelConfig {
   /// Range noise of a centre = this * depthRms(z) / sqrt(N), N the depth pixels on the ball:
   /// a sphere fit averages its pixels. 1 would be independent pixels; 5 is what the real
   /// detector achieves on rendered D435 frames (`goalkeeper bench vision`: 0.4, 2.5, 10 and
-  /// 15 mm RMS at 0.75, 1.25, 1.75, 2.25 m; docs/physics.md) [realistic: 1.13, with the
+  /// 15 mm RMS at 0.75, 1.25, 1.75, 2.25 m; docs/physics.md) [realistic: 1.1, with the
   /// range-dependent subpixel and correlated pixels below].
   double depth_noise_scale = 5.0;
   double lateral_noise_px = 0.5;   ///< Pixels of centre noise across the image (colour focal length) [realistic: 0].
@@ -155,10 +155,14 @@ struct CameraModelConfig {
   /// Metres: a centre whose range error drawn exceeds this is a miss (the sphere fit fails its
   /// inlier test where the depth noise over the ball is large) [realistic: 0.045]. 0 = off.
   double range_reject = 0.0;
+  /// Range σs (this detection's) by which the centre is drawn nearer the camera: the rendered
+  /// detector's known-radius fit to a noisy cap sits 0.3-0.6 σ in front of the ball at 1-2.5 m
+  /// (bench detection-model) [realistic: 0.35]. 0 = unbiased.
+  double range_bias = 0.0;
   /// Lateral centre noise that scales with the depth noise: this times Intel's per-pixel depth
   /// RMS (depthRms) times |the range error's standard normal draw|, per axis across the line of
   /// sight (a frame whose depth noise over the ball is large moves the fit every way)
-  /// [realistic: 0.7]. 0 = off.
+  /// [realistic: 0.75]. 0 = off.
   double lateral_depth_fraction = 0.0;
   /// Seconds of exposure over which a moving ball smears: blur = speed * this * depth fx / z
   /// pixels [realistic: 0.00645, the depth exposure, sim.render.depth_exposure]. 0 = no blur misses.
@@ -195,6 +199,7 @@ struct CameraModelConfig {
     v.value("depth_noise_correlation_px", depth_noise_correlation_px, Range{0.0, 20.0},
             "px, depth noise correlation: a ball's N pixels average as 1 + N / (4 pi l^2); 0 = independent");
     v.value("range_reject", range_reject, Range{0.0, 1.0}, "m, a centre with a larger range error is missed; 0 = off");
+    v.value("range_bias", range_bias, Range{-5.0, 5.0}, "range sigmas by which the centre is drawn nearer the camera; 0 = unbiased");
     v.value("lateral_depth_fraction", lateral_depth_fraction, Range{0.0, 10.0},
             "lateral noise = this * depth RMS * |range draw| per axis, on top of lateral_noise_px; 0 = off");
     v.value("blur_exposure", blur_exposure, Range{0.0, 0.1}, "s, exposure for blur = speed * this * fx / z px; 0 = off");
@@ -257,15 +262,36 @@ struct RenderConfig {
   /// false: z + Intel's RMS * normal [realistic: true].
   bool depth_noise_in_disparity = false;
   /// Pixels of disparity RMS gained per metre of range beyond depth_subpixel_knee, on top
-  /// of camera.subpixel (0.08): fitted to the real D435 recording's temporal σ at 0.5-2.4 m
-  /// (`goalkeeper bench camera-model`, docs/physics.md) [D]. 0 = Intel's constant subpixel
-  /// [realistic: 0.049].
+  /// of camera.subpixel (0.08): fitted with depth_subpixel_incidence to the real D435
+  /// recording's temporal σ at 0.5-2.4 m (`goalkeeper bench camera-model`, docs/physics.md)
+  /// [D]. 0 = Intel's constant subpixel [realistic: 0.044].
   double depth_subpixel_slope = 0.0;
-  double depth_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here [D].
+  /// Metres: the subpixel is camera.subpixel up to here [realistic: 1.0, D].
+  double depth_subpixel_knee = 0.5;
+  /// Pixels of disparity RMS gained per unit of sec θ - 1, θ the angle between a surface's
+  /// normal and the line of sight: an oblique surface spreads the disparity over the
+  /// matcher's window. Needs depth_noise_in_disparity. 0 = none [realistic: 0.0225, fitted
+  /// with the slope and knee to the recording's temporal σ at incidences of 38-72°, D].
+  double depth_subpixel_incidence = 0.0;
+  /// Degrees: the incidence beyond which the term above stops growing: the recording has no
+  /// surface beyond 72° to fit it to (a ball's limb and the far felt reach 90°).
+  double depth_incidence_max_deg = 72.0;
   /// Pixels: the depth noise is white noise blurred by a Gaussian of this σ (spatially
   /// correlated, as the real D435's: lag-1 autocorrelation 0.98 of two frames' difference at
   /// 1-2.4 m gives 3.2 px) [D]. 0 = independent per-pixel noise [realistic: 3.2].
   double depth_noise_correlation_px = 0.0;
+  /// Pixels of disparity RMS of a fixed-pattern error: the part of a D4's stereo error that
+  /// a static scene shows the same in every frame (the projector's dots and the matcher's
+  /// bias sit still in the image). In Intel's recording 67-79 % of the plane residual at
+  /// 0.5-1.45 m is common to its two frames, about 0.1 px of disparity; 15-30 % on the
+  /// painted wall at 1.75-1.9 m [D]. Fixed per camera and seed, in image coordinates, so a
+  /// moving ball meets a different part of it each frame. Needs depth_noise_in_disparity.
+  /// 0 = none [realistic: 0.1, D].
+  double depth_static_subpixel = 0.0;
+  /// Pixels: the fixed pattern is white noise blurred by a Gaussian of this σ (the
+  /// recording's common residual has a lag-1, 2, 4 autocorrelation of 0.89, 0.63, 0.1-0.16:
+  /// a Gaussian autocorrelation of σ 2.05 px, i.e. a blur of 1.45 px) [D].
+  double depth_static_correlation_px = 1.45;
   /// Pixels: disparity is reported in steps of this (the D4's 1/32 px subpixel) [D]; 0 = off
   /// [realistic: 1/32].
   double disparity_step = 0.0;
@@ -409,8 +435,16 @@ struct RenderConfig {
     v.value("depth_subpixel_slope", depth_subpixel_slope, Range{0.0, 1.0},
             "px of disparity RMS per m of range beyond depth_subpixel_knee, on top of camera.subpixel");
     v.value("depth_subpixel_knee", depth_subpixel_knee, Range{0.0, 20.0}, "m, range up to which the subpixel is camera.subpixel");
+    v.value("depth_subpixel_incidence", depth_subpixel_incidence, Range{0.0, 1.0},
+            "px of disparity RMS per unit of sec(incidence) - 1, on top of the subpixel; 0 = none");
+    v.value("depth_incidence_max_deg", depth_incidence_max_deg, Range{0.0, 89.0},
+            "deg, incidence beyond which depth_subpixel_incidence stops growing");
     v.value("depth_noise_correlation_px", depth_noise_correlation_px, Range{0.0, 20.0},
             "px, Gaussian correlation of the depth noise; 0 = independent pixels");
+    v.value("depth_static_subpixel", depth_static_subpixel, Range{0.0, 1.0},
+            "px of disparity RMS of the fixed-pattern depth error, the same every frame; 0 = none");
+    v.value("depth_static_correlation_px", depth_static_correlation_px, Range{0.1, 20.0},
+            "px, Gaussian blur of the fixed-pattern depth error");
     v.value("disparity_step", disparity_step, Range{0.0, 1.0}, "px, disparity quantisation step; 0 = none");
     v.value("hole_probability", hole_probability, Range{0.0, 1.0}, "probability of a lone random depth hole per pixel");
     v.value("hole_cluster_rate", hole_cluster_rate, Range{0.0, 10000.0}, "clusters of depth holes per million pixels");

@@ -42,6 +42,10 @@ struct DepthBinStats {
   double sigma_temporal = 0.0;    ///< RMS of (z1 - z2) / √2 over pixels valid in both of two frames.
   double lag1 = 0.0;              ///< Lag-1 autocorrelation of the plane residual (rows and columns).
   double lag1_temporal = 0.0;     ///< The same of z1 - z2.
+  /// Correlation of the two frames' plane residuals (each frame about its own plane): the
+  /// share of the residual's variance the scene shows the same in both, a fixed pattern
+  /// (or the surface's own shape). NaN with one frame.
+  double static_fraction = 0.0;
   int patch_pixels = 0;           ///< The ball's area at z_median, pixels (a square of this area).
   int patches = 0;
   double sigma_patch = 0.0;       ///< σ of a ball-sized patch's mean of (z1 - z2) / √2 (one frame: of the residual).

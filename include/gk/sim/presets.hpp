@@ -15,7 +15,10 @@ namespace preset_detail {
 // both the realistic and the hard world.
 inline constexpr std::string_view kMeasuredRenderer[] = {
     "sim.render.depth_noise_in_disparity=true",
-    "sim.render.depth_subpixel_slope=0.049",
+    "sim.render.depth_subpixel_slope=0.044",
+    "sim.render.depth_subpixel_knee=1.0",
+    "sim.render.depth_subpixel_incidence=0.0225",
+    "sim.render.depth_static_subpixel=0.1",
     "sim.render.depth_noise_correlation_px=3.2",
     "sim.render.disparity_step=0.03125",
     "sim.render.hole_probability=0.0018",
@@ -71,10 +74,11 @@ inline constexpr std::string_view kHardColour[] = {
 inline constexpr std::string_view kMeasuredDetections[] = {
     "sim.camera_model.miss_probability=0.0",
     "sim.camera_model.miss_correlation=0.0",
-    "sim.camera_model.depth_noise_scale=1.13",
+    "sim.camera_model.depth_noise_scale=1.1",
     "sim.camera_model.depth_subpixel_slope=0.049",
     "sim.camera_model.depth_noise_correlation_px=3.2",
     "sim.camera_model.range_reject=0.045",
+    "sim.camera_model.range_bias=0.35",
     // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).
     "sim.camera_model.min_depth_pixels=38",
     "sim.camera_model.min_depth_pixels_width=3",
@@ -82,7 +86,7 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     // (refitted to the blur-aware detector, issue 16 item 1).
     "sim.camera_model.reach_blur_time=0.0008",
     "sim.camera_model.lateral_noise_px=0.0",
-    "sim.camera_model.lateral_depth_fraction=0.7",
+    "sim.camera_model.lateral_depth_fraction=0.75",
     "sim.camera_model.blur_exposure=0.00645",
     // The blur-aware detector (kMeasuredDetector) loses a blurred ball only beyond ~34 px of
     // smear (0.5 m at 6 m/s is 30 px); the report's lost half of them at 26.
@@ -99,13 +103,13 @@ inline constexpr std::string_view kMeasuredDetections[] = {
 // detector's errors (correlated pixels, a subpixel growing with range, the centre moving
 // across the line of sight with the depth noise), so that its NIS is near 1 at rest.
 inline constexpr std::string_view kMeasuredDetector[] = {
-    "vision.detector.range_noise_scale=1.13",
+    "vision.detector.range_noise_scale=1.4",
     "vision.detector.range_noise_correlation_px=3.2",
     "vision.detector.range_noise_subpixel_slope=0.049",
     "vision.detector.range_noise_subpixel_knee=0.5",
     "vision.detector.range_noise_reject=0.045",
     "vision.detector.lateral_noise_px=0.0",
-    "vision.detector.lateral_depth_fraction=0.7",
+    "vision.detector.lateral_depth_fraction=0.9",
     // Balls blurred by the exposure (issue 16 item 1): the felt seen through the colour
     // smear is not held against the fit, the centre is refitted on the ball's own depth
     // (centred at mid-exposure), spheres in the felt are dropped and the covariance widens

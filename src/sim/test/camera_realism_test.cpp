@@ -27,16 +27,14 @@ struct KnownGap {
 };
 
 const std::vector<KnownGap> kGaps = {
-    {"sigma_plane_mm", 0.0, 1.6, 0.35, 1.25,
-     "below 1.6 m the recording's surfaces are a whiteboard, a marker tray and a circuit board, not flat at the mm "
-     "level: their plane residual is 1.3-2x their temporal σ, the flat painted wall's (1.76 m) is not"},
-    {"sigma_temporal_mm", 1.0, 1.2, 0.55, 1.25,
-     "the 1.08 m surfaces (72° incidence, dark objects) are noisier than the walls either side of them in range: a "
-     "subpixel that depends on range alone cannot follow both them and the 1.41 m bin"},
-    {"sigma_patch_mm", 1.0, 1.2, 0.45, 1.5, "follows the 1.08 m bin's temporal σ"},
-    {"sigma_temporal_mm", 1.3, 1.5, 0.8, 1.5, "the 1.41 m wall is quieter than the range fit, see 1.08 m"},
-    {"sigma_temporal_mm", 1.85, 2.0, 0.75, 1.4,
-     "the 1.88 m surfaces are no noisier than the 1.76 m wall; the range fit gives 1.19-1.29x across seeds"},
+    {"sigma_plane_mm", 1.6, 2.0, 0.8, 2.0,
+     "the painted wall at 1.76 m: its noise has more power beyond a 16-px block than the renderer's 3.2-px Gaussian "
+     "(the plane residual's moving part is 0.43 of its temporal σ, the renderer's 0.6) and a third of the fixed "
+     "pattern the other surfaces show (0.04 px of disparity, against 0.1)"},
+    {"static_fraction", 1.6, 2.0, 0.8, 2.2, "the painted wall's fixed pattern: see sigma_plane_mm at 1.76 m"},
+    {"sigma_plane_mm", 2.2, 2.8, 0.8, 1.8,
+     "the 2.36 m surfaces (9 blocks): as the painted wall, the plane residual's moving part is 0.39 of the temporal "
+     "σ, the renderer's 0.6"},
     {"edge_foreground_pct", NAN, NAN, 0.5, 3.0,
      "the renderer's step pixels keep more of the near depth (10 %) and less of the far (3.6 %) than the recording's "
      "(4.9 %, 8.3 %); their invalid and intermediate shares match"},
@@ -71,7 +69,7 @@ TEST(CameraRealism, RenderedDepthMatchesRecording) {
   const SimConfig sim = loadConfigFromString("", "test", {"sim.preset=realistic"}).sim;
   const DepthStats rendered = renderedDepthStats(real, camera, sim, 1, o);
   const std::vector<DepthStatCheck> checks = compareDepthStats(real, rendered);
-  ASSERT_GE(checks.size(), 30u);  // six ranges of five statistics, holes and edges
+  ASSERT_GE(checks.size(), 36u);  // six ranges of six statistics, holes and edges
   int gaps = 0;
   for (const DepthStatCheck& c : checks) {
     const std::string what = c.statistic + " at " + (std::isnan(c.range_m) ? "all ranges" : std::to_string(c.range_m)) +

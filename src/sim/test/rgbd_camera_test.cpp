@@ -172,15 +172,18 @@ void expectNoise(const SimConfig& base, double distance, double expected_mm, dou
   EXPECT_NEAR(sum_mean / frames, mean_mm, 0.5);
 }
 
-// The realistic preset's model: disparity noise of camera.subpixel + slope * (z - knee) pixels, disparity
-// steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2); fB / (d + e) is biased by z σ_d^2 / d^2.
+// The realistic preset's model: disparity noise of camera.subpixel + slope * (z - knee) pixels
+// (the wall is fronto-parallel: the incidence term adds below 0.1 %), the fixed pattern's,
+// disparity steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2); fB / (d + e) is
+// biased by z σ_d^2 / d^2.
 void expectNoiseMatchesModel(double distance) {
   const SimConfig sim = test::realisticSim();
   const CameraConfig cam;
   const RenderConfig& r = sim.render;
   const double fB = cam.depth.fx * cam.baseline;
   const double sub = cam.subpixel + r.depth_subpixel_slope * std::max(0.0, distance - r.depth_subpixel_knee);
-  const double var_d = sub * sub + r.disparity_step * r.disparity_step / 12.0;  // px^2
+  const double var_d = sub * sub + r.depth_static_subpixel * r.depth_static_subpixel +
+                       r.disparity_step * r.disparity_step / 12.0;  // px^2
   const double mm_per_px = 1000.0 * distance * distance / fB;
   const double d = fB / distance;
   expectNoise(sim, distance, std::sqrt(mm_per_px * mm_per_px * var_d + 1.0 / 12.0),
@@ -238,10 +241,10 @@ TEST(D435Renderer, DepthIsQuantisedToMillimetres) {
   EXPECT_NEAR(static_cast<double>(up) / n, 0.5, 0.05);
 }
 
-// Depth noise on a fronto-parallel wall at 1 m matches the fitted model (5.1 mm at 640x480).
+// Depth noise on a fronto-parallel wall at 1 m matches the fitted model (6.6 mm at 640x480).
 TEST(D435Renderer, DepthNoiseMatchesModelAt1m) { expectNoiseMatchesModel(1.0); }
 
-// Depth noise at 2 m matches the fitted model (30 mm): Z squared times a subpixel growing with Z.
+// Depth noise at 2 m matches the fitted model (33 mm): Z squared times a subpixel growing with Z.
 TEST(D435Renderer, DepthNoiseMatchesModelAt2m) { expectNoiseMatchesModel(2.0); }
 
 // With the pre-issue-15 settings the noise is Intel's RMS model on z (16 mm at 2 m), unbiased.
@@ -250,6 +253,127 @@ TEST(D435Renderer, LegacyDepthNoiseIsIntelModel) {
   const CameraConfig cam;
   const double rms_mm = 1000.0 * depthRms(cam, 2.0);
   expectNoise(sim, 2.0, std::sqrt(rms_mm * rms_mm + 1.0 / 12.0), 2000.0);
+}
+
+// An empty scene's noiseless depth (rendered with `quiet`) and two consecutive frames of it
+// from one renderer with `sim` and Rng(seed).
+struct EmptyFrames {
+  RgbdFrame truth, f, g;
+};
+EmptyFrames emptyFrames(const CameraConfig& cam, const SimConfig& sim, const SimConfig& quiet, std::uint64_t seed) {
+  const std::vector<BallState> none;
+  EmptyFrames out;
+  out.truth = renderOnce(cam, quiet, sceneOf(none));
+  D435Renderer r(cam, sim);
+  Rng rng(seed);
+  r.render(sceneOf(none), 0.0, 0, rng, out.f);
+  r.render(sceneOf(none), 1.0 / cam.rate, 1, rng, out.g);
+  return out;
+}
+
+// RMS in pixels of the disparity error fB (1 / z - 1 / z_true) over the central 200 x 100
+// pixels of `f` (z_true from `truth`, a noiseless render), and of its difference from `g`'s
+// / sqrt 2; `expected` gets the RMS that `subpixel(u, v)` predicts there.
+template <typename Subpixel>
+void disparityErrors(const CameraConfig& cam, const RgbdFrame& truth, const RgbdFrame& f, const RgbdFrame& g,
+                     Subpixel subpixel, double& rms, double& rms_temporal, double& expected, double& correlation) {
+  const double fB = cam.depth.fx * cam.baseline;
+  double s2 = 0.0, d2 = 0.0, e2 = 0.0, fg = 0.0, gg = 0.0;
+  int n = 0;
+  for (int v = 190; v < 290; ++v)
+    for (int u = 220; u < 420; ++u) {
+      const double zt = 1e-3 * truth.depth.at(u, v), z1 = 1e-3 * f.depth.at(u, v), z2 = 1e-3 * g.depth.at(u, v);
+      if (zt <= 0.0 || z1 <= 0.0 || z2 <= 0.0) continue;
+      const double a = fB * (1.0 / z1 - 1.0 / zt), b = fB * (1.0 / z2 - 1.0 / zt);
+      s2 += a * a;
+      gg += b * b;
+      fg += a * b;
+      d2 += 0.5 * (a - b) * (a - b);
+      const double sp = subpixel(u, v);
+      e2 += sp * sp;
+      ++n;
+    }
+  ASSERT_GT(n, 15000);
+  rms = std::sqrt(s2 / n);
+  rms_temporal = std::sqrt(d2 / n);
+  expected = std::sqrt(e2 / n);
+  correlation = fg / std::sqrt(s2 * gg);
+}
+
+// The fixed pattern is the same in every frame and adds to the frame's own noise: on a wall
+// at 0.8 m, with the same draws, the difference of two frames is the same with and without
+// it, one frame's error grows by the pattern's variance, and the two frames' errors
+// correlate as its share of that variance (not at all without it).
+TEST(D435Renderer, FixedPatternIsTheSameEveryFrame) {
+  double rms[2], rms_t[2], corr[2];
+  const double fixed = 0.1;
+  for (int k = 0; k < 2; ++k) {
+    CameraConfig cam;
+    SimConfig sim = test::realisticSim();
+    wallScene(0.8, cam, sim);
+    sim.render.hole_probability = 0.0;
+    sim.render.hole_cluster_rate = 0.0;
+    sim.render.depth_noise_correlation_px = 0.0;  // independent frame noise: many samples
+    sim.render.depth_static_subpixel = k == 0 ? fixed : 0.0;
+    SimConfig quiet = quietSim();
+    wallScene(0.8, cam, quiet);
+    const EmptyFrames w = emptyFrames(cam, sim, quiet, 5);
+    double expected = 0.0;
+    disparityErrors(cam, w.truth, w.f, w.g, [](int, int) { return 0.0; }, rms[k], rms_t[k], expected, corr[k]);
+  }
+  EXPECT_NEAR(rms_t[0], rms_t[1], 0.02 * rms_t[1]);
+  EXPECT_NEAR(rms[0] * rms[0] - rms[1] * rms[1], fixed * fixed, 0.05 * fixed * fixed);
+  EXPECT_NEAR(corr[0], fixed * fixed / (rms[0] * rms[0]), 0.03);
+  EXPECT_NEAR(corr[1], 0.0, 0.03);
+}
+
+// An oblique surface is noisier: a wall yawed by 60 degrees adds depth_subpixel_incidence
+// times sec(θ) - 1 at each pixel, θ between its normal and the pixel's ray (the normal found
+// from the true depth), and not beyond depth_incidence_max_deg.
+TEST(D435Renderer, ObliqueSurfacesAreNoisier) {
+  for (const double yaw : {60.0, 0.0}) {
+    for (const double max_deg : {75.0, 50.0}) {
+      CameraConfig cam;
+      SimConfig sim = test::realisticSim();
+      wallScene(0.8, cam, sim);
+      cam.yaw_deg = yaw;
+      // The wall is 0.8 m ahead along x; yawed, the optical axis meets it at 0.8 / cos(yaw).
+      sim.render.felt_y_min = -20.0;
+      sim.render.felt_y_max = 20.0;
+      sim.render.hole_probability = 0.0;
+      sim.render.hole_cluster_rate = 0.0;
+      sim.render.depth_noise_correlation_px = 0.0;
+      sim.render.depth_static_subpixel = 0.0;
+      sim.render.depth_subpixel_incidence = 0.05;  // larger than the preset's, so that it shows
+      sim.render.depth_incidence_max_deg = max_deg;
+      SimConfig quiet = quietSim();
+      quiet.render.walls = sim.render.walls;
+      quiet.render.wall_height = sim.render.wall_height;
+      quiet.render.felt_x_max = sim.render.felt_x_max;
+      quiet.render.felt_y_min = sim.render.felt_y_min;
+      quiet.render.felt_y_max = sim.render.felt_y_max;
+      const EmptyFrames w = emptyFrames(cam, sim, quiet, 6);
+      const RgbdFrame& truth = w.truth;
+      const double fB = cam.depth.fx * cam.baseline;
+      const RenderConfig& rc = sim.render;
+      const double cap = 1.0 / std::cos(max_deg * kPi / 180.0) - 1.0;
+      // The wall's normal is world x; a pixel's ray in the world frame is the camera's
+      // rotation of (x, y, 1). The true depth gives the range term and the 1 mm rounding.
+      const Mat3 R_WC = cam.X_WC().rotation();
+      const auto subpixel = [&](int u, int v) {
+        const Vec3 ray_W = R_WC * Vec3((u - cam.depth.cx) / cam.depth.fx, (v - cam.depth.cy) / cam.depth.fy, 1.0);
+        const double sec = ray_W.norm() / std::abs(ray_W.x());
+        const double z = 1e-3 * truth.depth.at(u, v);
+        const double sp = cam.subpixel + rc.depth_subpixel_slope * std::max(0.0, z - rc.depth_subpixel_knee) +
+                          rc.depth_subpixel_incidence * std::min(sec - 1.0, cap);
+        return std::sqrt(sp * sp + rc.disparity_step * rc.disparity_step / 12.0 +
+                         std::pow(1e-3 * fB / (z * z), 2) / 12.0);
+      };
+      double rms = 0.0, rms_t = 0.0, expected = 0.0, corr = 0.0;
+      disparityErrors(cam, truth, w.f, w.g, subpixel, rms, rms_t, expected, corr);
+      EXPECT_NEAR(rms_t, expected, 0.04 * expected) << "yaw " << yaw << ", cap " << max_deg;
+    }
+  }
 }
 
 // The noise is correlated between neighbours as a Gaussian blur of σ_b pixels makes it
