@@ -16,6 +16,7 @@
 #include "command_io.hpp"
 #include "commands.hpp"
 #include "process_io.hpp"
+#include "gk/drivers/dynamixel/last_word.hpp"
 #include "gk/drivers/dynamixel/serial_port.hpp"
 #include "gk/drivers/dynamixel/servo_bus.hpp"
 #include "gk/messages/convert.hpp"
@@ -104,6 +105,19 @@ std::unique_ptr<dxl::SerialPort> openServoPort(const ArmOptions& o, dxl::Dynamix
   return port;
 }
 
+/// The arm's last word (gk/drivers/dynamixel/last_word.hpp): from here on, however this
+/// process ends (a crash, SIGKILL, the OOM killer), torque goes off on every servo, written
+/// by a supervising parent and by the fatal-signal handler. Call before any thread starts.
+void guardWithLastWord(const dxl::SerialPort& port, const dxl::DynamixelServoBus& servos) {
+  const std::vector<std::uint8_t> word = servos.torqueOffPackets();
+  std::string error;
+  if (dxl::superviseWithLastWord(port.fd(), word, error) == dxl::Supervision::Failed)
+    spdlog::warn("--port {}: no supervising process ({}): if this one is killed the torque stays on", port.path(),
+                 error);
+  if (!dxl::installFatalSignalLastWord(port.fd(), word, error))
+    spdlog::warn("--port {}: no torque-off on a crash ({})", port.path(), error);
+}
+
 /// Waits until the next control cycle is due, `period` seconds after the last; a cycle
 /// late by more than a period does not race to catch up.
 void awaitCycle(double& t_next, double period) {
@@ -184,15 +198,22 @@ int runVisionProcess(const VisionOptions& o) {
 int runArmProcess(const ArmOptions& o) {
   const std::optional<Config> config = loadProcessConfig(o.process);
   if (!config) return kExitUsage;
-  const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
-  if (!bus) return kExitFailure;
   dxl::DynamixelBusOptions options;
   const std::unique_ptr<dxl::SerialPort> port = openServoPort(o, options);
   if (!port) return kExitFailure;
   std::unique_ptr<dxl::DynamixelServoBus> servos;
-  std::unique_ptr<ArmNode> node;
   try {
     servos = std::make_unique<dxl::DynamixelServoBus>(*port, config->arm, options);
+  } catch (const std::exception& e) {
+    spdlog::error("configuration: {}", e.what());
+    return kExitUsage;
+  }
+  // Before LCM, whose receive thread a fork would not copy.
+  guardWithLastWord(*port, *servos);
+  const std::unique_ptr<lcm::LCM> bus = openLcm(*config);
+  if (!bus) return kExitFailure;
+  std::unique_ptr<ArmNode> node;
+  try {
     node = std::make_unique<ArmNode>(*config, *bus, *servos);
   } catch (const std::exception& e) {
     spdlog::error("configuration: {}", e.what());
@@ -267,6 +288,7 @@ int runAll(const RunOptions& o) {
     spdlog::error("configuration: {}", e.what());
     return kExitUsage;
   }
+  guardWithLastWord(*port, *servos);  // before the camera's thread
   installStopSignals();
   const double start = epochSeconds();
   if (const BusResult up = servos->connect(); !up.ok()) {

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "command_io.hpp"
+#include "gk/processes/lcm_guard.hpp"
 
 namespace gk::app {
 namespace {
@@ -33,6 +34,11 @@ std::unique_ptr<lcm::LCM> openLcm(const Config& config) {
                   config.lcm.url);
     return nullptr;
   }
+  // liblcm 1.3.1 dies of one hostile fragment datagram: a kernel filter in front of it.
+  if (std::string error; !guardLcmReceive(*bus, config.lcm.url, error))
+    spdlog::warn("lcm.url {}: no filter in front of liblcm's receive socket ({}): a malformed LC03 fragment on "
+                 "the group would crash this process",
+                 config.lcm.url, error);
   return bus;
 }
 

@@ -6,13 +6,13 @@ gk_module(NAME dynamixel
           SOURCES dynamixel/protocol.cpp dynamixel/protocol1.cpp dynamixel/protocol2.cpp
                   dynamixel/control_table.cpp dynamixel/client.cpp dynamixel/emulator.cpp
                   dynamixel/memory_transport.cpp dynamixel/servo_bus.cpp dynamixel/emulated_arm_bus.cpp
-                  dynamixel/serial_port.cpp dynamixel/pty_emulator.cpp
+                  dynamixel/serial_port.cpp dynamixel/pty_emulator.cpp dynamixel/last_word.cpp
           DEPS gk::arm Threads::Threads)
 
 gk_test(NAME dynamixel_test
         SOURCES dynamixel/test/protocol_test.cpp dynamixel/test/control_table_test.cpp
                 dynamixel/test/emulator_test.cpp dynamixel/test/servo_bus_test.cpp
-                dynamixel/test/pty_test.cpp
+                dynamixel/test/pty_test.cpp dynamixel/test/last_word_test.cpp
         DEPS gk::dynamixel REALTIME "PtyEmulator.*")
 
 # The parser's fuzz target. dynamixel_fuzz_replay runs it on random inputs in every

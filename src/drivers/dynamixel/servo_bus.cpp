@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gk/drivers/dynamixel/protocol1.hpp"
+#include "gk/drivers/dynamixel/protocol2.hpp"
+
 namespace gk::dxl {
 namespace {
 
@@ -213,6 +216,32 @@ BusResult DynamixelServoBus::setTorque(bool on) {
     if (!r.ok() && on) return first;
   }
   return first;
+}
+
+std::vector<std::uint8_t> DynamixelServoBus::torqueOffPackets() const {
+  std::vector<std::uint8_t> out;
+  for (const Group& g : groups_) {
+    // One packet per Torque Enable address in the group (the AX-12A and the MX-28 share 24 on 1.0).
+    std::vector<int> left = g.joints;
+    while (!left.empty()) {
+      const ControlItem& torque = joint(left.front()).model->item("torque_enable");
+      std::vector<std::uint8_t> ids;
+      std::vector<int> rest;
+      for (int i : left) {
+        if (joint(i).model->item("torque_enable").address == torque.address)
+          ids.push_back(static_cast<std::uint8_t>(joint(i).config.id));
+        else
+          rest.push_back(i);
+      }
+      const std::vector<std::uint8_t> zeros(ids.size(), 0);
+      const std::vector<std::uint8_t> p = g.protocol == Protocol::V1
+                                              ? p1::syncWrite(torque.address, 1, ids, zeros)
+                                              : p2::syncWrite(torque.address, 1, ids, zeros);
+      out.insert(out.end(), p.begin(), p.end());
+      left = std::move(rest);
+    }
+  }
+  return out;
 }
 
 BusResult DynamixelServoBus::writeGoals(const JointAngles& q_goal) {

@@ -1,5 +1,7 @@
 // Test helper: publishes bad messages on every goalkeeper channel of an LCM URL, to check
-// that the processes refuse them with a log line and keep running.
+// that the processes refuse them with a log line and keep running; and sends, on each udpm
+// group, the LC03 fragment datagram that makes liblcm 1.3.1 write outside its buffer
+// (issue 18 item 1), which the processes' receive filter must drop (gk/processes/lcm_guard.hpp).
 //   lcm_inject URL FRAMES_URL
 #include <cstdio>
 #include <string>
@@ -9,6 +11,7 @@
 
 #include "gk/messages/convert.hpp"
 #include "gklcm/detections_t.hpp"
+#include "hostile_lcm.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {
@@ -48,6 +51,12 @@ int main(int argc, char** argv) {
   const std::vector<std::uint8_t> bad_frame = gk::msg::encodeFrame(frame, gk::msg::utimeNow());
   frames_bus.publish(gk::msg::kFramesChannel, bad_frame.data(), static_cast<unsigned>(bad_frame.size()));
   frames_bus.publish(gk::msg::kFramesChannel, junk.data(), static_cast<unsigned>(junk.size()));
-  std::printf("lcm_inject: bad messages published on %s\n", argv[1]);
+  for (const char* url : {argv[1], argv[2]}) {
+    if (!gk::test::sendToUdpmGroup(url, gk::test::hostileLcmFragments(gk::msg::kPlanChannel))) {
+      std::fprintf(stderr, "lcm_inject: cannot send the hostile fragments to %s\n", url);
+      return 1;
+    }
+  }
+  std::printf("lcm_inject: bad messages published on %s, hostile LC03 fragments sent to both groups\n", argv[1]);
   return 0;
 }

@@ -204,8 +204,13 @@ pids+=("$planner")
 wait_for_line "$tmp/planner2b.err" "listening" 30
 sleep 0.2
 "$inject" "$url" "$frames_url"
+check "lcm_inject sends its bad messages and hostile fragments" test $? -eq 0
 wait "$sim"
 check "sim --lcm runs through the planner's restart" test $? -eq 0
+# liblcm 1.3.1 dies of the hostile LC03 fragment without the receive filter (lcm_guard.hpp).
+for who in planner arm vision; do
+  check "the $who survived the hostile LC03 fragment" kill -0 "${!who}"
+done
 kill -INT "$planner" "$vision"
 wait "$planner" "$vision"
 kill "$arm"

@@ -31,6 +31,8 @@ public:
   std::string lastError() const override { return error_; }
 
   const std::string& path() const { return path_; }
+  /// The open descriptor, for the last word's write(2) (last_word.hpp); owned by this port.
+  int fd() const { return fd_; }
   /// What the caller should tell the user: a latency_timer above 1 ms, with the fix.
   const std::vector<std::string>& warnings() const { return warnings_; }
   /// The FTDI latency timer (ms) of the tty device named e.g. "ttyUSB0", from

@@ -39,6 +39,10 @@ public:
   BusResult connect();
   /// Torque on or off on every joint, each write acknowledged.
   BusResult setTorque(bool on);
+  /// Torque off on every joint as bytes to send as they are: one SYNC_WRITE of Torque Enable
+  /// = 0 per protocol on the bus (servos never answer a SYNC_WRITE). The arm's last word
+  /// (gk/drivers/dynamixel/last_word.hpp), encoded before it is needed.
+  std::vector<std::uint8_t> torqueOffPackets() const;
 
   BusResult writeGoals(const JointAngles& q_goal) override;
   BusResult readPositions(JointAngles& q_present) override;

@@ -9,6 +9,7 @@
 #include "gk/arm/controller.hpp"
 #include "gk/drivers/dynamixel/emulated_arm_bus.hpp"
 #include "gk/drivers/dynamixel/memory_transport.hpp"
+#include "gk/drivers/dynamixel/protocol1.hpp"
 #include "gk/drivers/dynamixel/servo_bus.hpp"
 
 namespace gk::dxl {
@@ -71,6 +72,37 @@ TEST(DynamixelServoBus, BringUpConfiguresEveryServo) {
     EXPECT_EQ(s.value("torque_enable"), 1);
   }
   EXPECT_EQ(bus2.servo(2).model().kind, ModelKind::AX12A);
+}
+
+// The last word's bytes (torqueOffPackets) switch torque off on every servo, on 1.0 and on a
+// bus mixing 2.0 MX-28s with the 1.0 AX-12A; sent twice, as the last word sends them, they
+// get through even behind half a packet the dying process left on the line.
+TEST(DynamixelServoBus, TorqueOffPacketsReleaseEveryServo) {
+  const ArmConfig arm;
+  for (const Protocol mx : {Protocol::V1, Protocol::V2}) {
+    for (const bool cut : {false, true}) {
+      EmulatedArmBusOptions o;
+      o.mx28_protocol = mx;
+      EmulatedArmBus bus(arm, o);
+      for (int j = 0; j < 3; ++j) ASSERT_EQ(bus.servo(j).value("torque_enable"), 1);
+      InMemoryTransport link(bus.emulator());
+      std::vector<std::uint8_t> bytes;
+      if (cut) {
+        // The first half of a goal SYNC_WRITE, as a crash mid-write leaves it.
+        const std::vector<std::uint8_t> ids{1, 2, 3}, goals(6, 0x10);
+        const std::vector<std::uint8_t> goal = p1::syncWrite(30, 2, ids, goals);
+        bytes.assign(goal.begin(), goal.begin() + static_cast<std::ptrdiff_t>(goal.size() / 2));
+      }
+      const std::vector<std::uint8_t> word = bus.driver().torqueOffPackets();
+      ASSERT_FALSE(word.empty());
+      bytes.insert(bytes.end(), word.begin(), word.end());
+      bytes.insert(bytes.end(), word.begin(), word.end());
+      ASSERT_TRUE(link.write(bytes));
+      for (int j = 0; j < 3; ++j)
+        EXPECT_EQ(bus.servo(j).value("torque_enable"), 0) << "joint " << j << (mx == Protocol::V2 ? ", 2.0" : ", 1.0")
+                                                          << (cut ? ", behind half a packet" : "");
+    }
+  }
 }
 
 TEST(DynamixelServoBus, GoalsAndPositionsMapThroughOffsetAndDirection) {

@@ -1,0 +1,81 @@
+// The filter in front of liblcm's receive socket (gk/processes/lcm_guard.hpp): what LCM
+// sends passes, the fragment that crashes liblcm 1.3.1 does not, on the program itself and
+// on a real udpm socket on loopback.
+#include "gk/processes/lcm_guard.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hostile_lcm.hpp"
+
+namespace gk {
+namespace {
+
+using test::lcmFragment;
+using test::put32;
+
+bool passes(const std::vector<unsigned char>& b) { return lcmDatagramPasses(b.data(), b.size()); }
+
+// The kernel program's verdicts: LCM's own packets pass, every unsound fragment is dropped.
+TEST(LcmGuard, PassesLcmPacketsAndDropsUnsoundFragments) {
+  std::vector<unsigned char> shortmsg;
+  put32(shortmsg, 0x4c433032);
+  put32(shortmsg, 1);
+  const std::string ch = "GK_PLAN";
+  shortmsg.insert(shortmsg.end(), ch.begin(), ch.end() + 1);
+  shortmsg.resize(shortmsg.size() + 100, 1);
+  EXPECT_TRUE(passes(shortmsg));
+  // A 100 000-byte message in two fragments, as liblcm splits it.
+  EXPECT_TRUE(passes(lcmFragment(100000, 0, 0, 2, 65000)));
+  EXPECT_TRUE(passes(lcmFragment(100000, 65000, 1, 2, 35000)));
+  // The datagram of issue 18: offset 2^32 - 16, whose offset + size wraps past liblcm's check.
+  EXPECT_FALSE(passes(lcmFragment(100000, 0xfffffff0u, 1, 2, 1000)));
+  EXPECT_FALSE(passes(lcmFragment(100000, 100000, 1, 2, 10)));        // offset at the end
+  EXPECT_FALSE(passes(lcmFragment(100000, 65000, 1, 2, 35001)));      // one byte too many
+  EXPECT_FALSE(passes(lcmFragment(kLcmMaxMessageBytes + 1, 0, 0, 2, 100)));  // beyond liblcm's maximum
+  EXPECT_FALSE(passes(lcmFragment(100000, 65000, 2, 2, 100)));        // fragment_no beyond the count
+  EXPECT_FALSE(passes(lcmFragment(100000, 65000, 0, 2, 100)));        // fragment 0 not at offset 0
+  EXPECT_FALSE(passes(lcmFragment(100000, 1000, 1, 0, 100)));         // no fragments at all
+  std::vector<unsigned char> truncated = lcmFragment(100000, 1000, 1, 2, 0);
+  truncated.resize(18);
+  EXPECT_FALSE(passes(truncated));
+  std::vector<unsigned char> other;
+  put32(other, 0x12345678);
+  other.resize(64, 0);
+  EXPECT_FALSE(passes(other));
+}
+
+// On a real udpm socket: the hostile fragments (which kill an unfiltered liblcm 1.3.1 with
+// SIGSEGV) are dropped by the kernel, and a short and a fragmented message still arrive.
+TEST(LcmGuard, UdpmReceiverSurvivesTheHostileDatagram) {
+  const int port = 21000 + static_cast<int>(::getpid() % 20000);
+  const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=1048576";
+  lcm::LCM lcm(url);
+  if (!lcm.good()) GTEST_SKIP() << "LCM multicast does not open on this machine (" << url << ")";
+  std::string error;
+  ASSERT_TRUE(guardLcmReceive(lcm, url, error)) << error;
+  struct Sink {
+    std::vector<std::size_t> sizes;
+    void on(const lcm::ReceiveBuffer* rbuf, const std::string&) { sizes.push_back(rbuf->data_size); }
+  } sink;
+  lcm.subscribe("GK_GUARD_TEST", &Sink::on, &sink);
+
+  ASSERT_TRUE(test::sendToUdpmGroup(url, test::hostileLcmFragments("GK_GUARD_TEST")));
+
+  const std::vector<unsigned char> small(100, 1), big(200000, 2);
+  lcm.publish("GK_GUARD_TEST", small.data(), static_cast<unsigned>(small.size()));
+  lcm.publish("GK_GUARD_TEST", big.data(), static_cast<unsigned>(big.size()));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (sink.sizes.size() < 2 && std::chrono::steady_clock::now() < deadline) lcm.handleTimeout(100);
+  ASSERT_EQ(sink.sizes.size(), 2u);
+  EXPECT_EQ(sink.sizes[0], small.size());
+  EXPECT_EQ(sink.sizes[1], big.size());
+}
+
+}  // namespace
+}  // namespace gk
