@@ -5,7 +5,6 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
-#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -69,8 +68,10 @@ bool writeLastWord(int fd, const std::uint8_t* packet, std::size_t size) {
   bool ok = true;
   for (int k = 0; k < 2; ++k) {
     ok = writeAll(fd, packet, size) && ok;
-    ::tcdrain(fd);  // a pty or a tty: both leave the bytes on their way
-    const timespec gap{0, 2'000'000};
+    // A pause, not tcdrain: tcdrain on a port nobody reads (a stopped emulator, a dead
+    // adapter) would never return, and a dying process must not hang. 40 bytes take 0.4 ms
+    // at 1 Mbps, 3.5 ms at 115 200 bps; the kernel sends what is left after we exit.
+    const timespec gap{0, 5'000'000};
     ::nanosleep(&gap, nullptr);
   }
   return ok;

@@ -23,9 +23,9 @@ inline constexpr std::size_t kLastWordMaxBytes = 256;
 /// or the packet is too long.
 bool installFatalSignalLastWord(int fd, std::span<const std::uint8_t> packet, std::string& error);
 
-/// Writes `packet` to `fd` twice, 2 ms apart (the first may land behind a packet the dead
-/// process left half-sent, which the servos then discard with it), waiting for each to
-/// leave the port. Async-signal-safe. Returns false if a write failed.
+/// Writes `packet` to `fd` twice, 5 ms apart (the first may land behind a packet the dead
+/// process left half-sent, which the servos then discard with it), and pauses 5 ms after.
+/// Never waits on the port itself. Async-signal-safe. Returns false if a write failed.
 bool writeLastWord(int fd, const std::uint8_t* packet, std::size_t size);
 
 enum class Supervision {
