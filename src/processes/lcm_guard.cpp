@@ -118,7 +118,13 @@ bool lcmDatagramPasses(const unsigned char* payload, std::size_t size) {
   return run(program(), pkt.data(), static_cast<std::uint32_t>(pkt.size())) != 0;
 }
 
-bool guardLcmReceive(lcm::LCM& lcm, const std::string& url, std::string& error) {
+bool guardLcmReceive(lcm::LCM& lcm, const std::string& given, std::string& error) {
+  // An empty URL is liblcm's default: $LCM_DEFAULT_URL, else udpm on 239.255.76.67:7667.
+  std::string url = given;
+  if (url.empty()) {
+    const char* env = std::getenv("LCM_DEFAULT_URL");
+    url = env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667";
+  }
   if (url.rfind("udpm://", 0) != 0) return true;
   const int port = udpmPort(url);
   // liblcm makes its receive socket (and thread) lazily: for the file number, or a subscription.

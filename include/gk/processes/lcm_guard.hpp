@@ -18,7 +18,8 @@ namespace gk {
 /// Largest message a fragment may announce: liblcm's LCM_MAX_MESSAGE_SIZE (256 MiB).
 inline constexpr unsigned kLcmMaxMessageBytes = 1u << 28;
 
-/// Attaches the filter to `lcm`'s receive socket if its `url` is udpm:// (which creates
+/// Attaches the filter to `lcm`'s receive socket if its `url` is udpm:// (an empty one is
+/// liblcm's default, $LCM_DEFAULT_URL or udpm; attaching creates
 /// the socket, and liblcm's receive thread, now rather than at the first subscription).
 /// Returns true, or false with the reason in `error` (no socket found, a system call
 /// refused). Other providers (memq://, file://) need no filter: true, nothing done.

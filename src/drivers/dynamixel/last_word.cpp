@@ -46,7 +46,9 @@ bool writeAll(int fd, const std::uint8_t* p, std::size_t size) {
 
 extern "C" void onFatalSignal(int sig) {
   const int saved = errno;
-  writeLastWord(g_fd, g_packet.data(), g_size);
+  // One copy and no pause: the process's other threads may still be driving the bus, so it
+  // dies at once; the supervisor (superviseWithLastWord) writes again once it is dead.
+  if (g_fd >= 0) writeAll(g_fd, g_packet.data(), g_size);
   errno = saved;
   // SA_RESETHAND put the default action back: die of the signal, as without this handler.
   ::raise(sig);
@@ -75,6 +77,10 @@ bool writeLastWord(int fd, const std::uint8_t* packet, std::size_t size) {
     ::nanosleep(&gap, nullptr);
   }
   return ok;
+}
+
+void disarmFatalSignalLastWord(int fd) {
+  if (g_fd == fd) g_fd = -1;
 }
 
 bool installFatalSignalLastWord(int fd, std::span<const std::uint8_t> packet, std::string& error) {
@@ -113,6 +119,12 @@ Supervision superviseWithLastWord(int fd, std::span<const std::uint8_t> packet, 
   sigemptyset(&stops);
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stops, sig);
   ::sigprocmask(SIG_BLOCK, &stops, &caller);
+  // The supervisor must be able to wait for its child: SIGCHLD ignored (inherited through
+  // exec) would make waitpid fail once the child is gone.
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(SIGCHLD, &dfl, nullptr);
   const pid_t parent = ::getpid();
   const pid_t child = ::fork();
   if (child < 0) {
@@ -135,15 +147,23 @@ Supervision superviseWithLastWord(int fd, std::span<const std::uint8_t> packet, 
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
   ::sigprocmask(SIG_UNBLOCK, &stops, nullptr);
   int status = 0;
+  bool lost = false;
   for (;;) {
     const pid_t r = ::waitpid(child, &status, 0);
     if (r == child) break;
     if (r < 0 && errno != EINTR) {
-      status = 0;
+      lost = true;
       break;
     }
   }
+  g_child = 0;  // reaped: its pid may be another process's from now on
   const bool said = writeLastWord(fd, packet.data(), packet.size());
+  if (lost) {
+    const std::string line = std::string("arm: lost the arm process (pid ") + std::to_string(child) +
+                             "): " + std::strerror(errno) + "; torque off sent to every servo\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, line.data(), line.size());
+    std::_Exit(1);
+  }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = ::strsignal(sig);

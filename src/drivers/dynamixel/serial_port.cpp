@@ -16,6 +16,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "gk/drivers/dynamixel/last_word.hpp"
+
 #include "tty.hpp"
 
 namespace gk::dxl {
@@ -111,7 +113,9 @@ SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
 }
 
 SerialPort::~SerialPort() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  disarmFatalSignalLastWord(fd_);  // its number may be another file's once closed
+  ::close(fd_);
 }
 
 bool SerialPort::configure(int bps) {

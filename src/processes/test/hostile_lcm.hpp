@@ -37,8 +37,9 @@ inline std::vector<unsigned char> lcmFragment(std::uint32_t size, std::uint32_t 
   return b;
 }
 
-// The datagrams of issue 18 item 1: a fragment 0 on `channel` (so that liblcm keeps a buffer
-// for the message), then a fragment at offset 2^32 - 16, whose offset + size wraps.
+// The datagrams of issue 18 item 1: a fragment 0 on `channel` (liblcm keeps a buffer for the
+// message only if the process subscribes to it), then a fragment at offset 2^32 - 16, whose
+// offset + size wraps.
 inline std::vector<std::vector<unsigned char>> hostileLcmFragments(const std::string& channel) {
   return {lcmFragment(100000, 0, 0, 2, 1000, channel), lcmFragment(100000, 0xfffffff0u, 1, 2, 1000)};
 }

@@ -4,9 +4,11 @@
 #include "gk/processes/lcm_guard.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,13 +52,36 @@ TEST(LcmGuard, PassesLcmPacketsAndDropsUnsoundFragments) {
   EXPECT_FALSE(passes(other));
 }
 
-// On a real udpm socket: the hostile fragments (which kill an unfiltered liblcm 1.3.1 with
-// SIGSEGV) are dropped by the kernel, and a short and a fragmented message still arrive.
+// On a real udpm socket: the hostile fragments are dropped by the kernel, and a short and a
+// fragmented message still arrive. The control, an unfiltered receiver in a child process,
+// dies of them (SIGSEGV) on liblcm 1.3.1.
 TEST(LcmGuard, UdpmReceiverSurvivesTheHostileDatagram) {
   const int port = 21000 + static_cast<int>(::getpid() % 20000);
   const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=1048576";
+  {
+    lcm::LCM probe(url);
+    if (!probe.good()) GTEST_SKIP() << "LCM multicast does not open on this machine (" << url << ")";
+  }
+  const pid_t control = ::fork();
+  ASSERT_GE(control, 0);
+  if (control == 0) {
+    lcm::LCM bare(url);
+    struct Nothing {
+      void on(const lcm::ReceiveBuffer*, const std::string&) {}
+    } nothing;
+    bare.subscribe("GK_GUARD_TEST", &Nothing::on, &nothing);
+    bare.getFileno();
+    if (!test::sendToUdpmGroup(url, test::hostileLcmFragments("GK_GUARD_TEST"))) std::_Exit(3);
+    for (int k = 0; k < 20; ++k) bare.handleTimeout(50);
+    std::_Exit(0);
+  }
+  int control_status = 0;
+  ASSERT_EQ(::waitpid(control, &control_status, 0), control);
+  ASSERT_TRUE(WIFSIGNALED(control_status) || (WIFEXITED(control_status) && WEXITSTATUS(control_status) == 0));
+  EXPECT_TRUE(WIFSIGNALED(control_status))
+      << "an unfiltered liblcm receiver survived the hostile fragments: is liblcm newer than 1.3.1 (fixed)?";
   lcm::LCM lcm(url);
-  if (!lcm.good()) GTEST_SKIP() << "LCM multicast does not open on this machine (" << url << ")";
+  ASSERT_TRUE(lcm.good());
   std::string error;
   ASSERT_TRUE(guardLcmReceive(lcm, url, error)) << error;
   struct Sink {

@@ -5,6 +5,7 @@
 //   lcm_inject URL FRAMES_URL
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
@@ -51,10 +52,18 @@ int main(int argc, char** argv) {
   const std::vector<std::uint8_t> bad_frame = gk::msg::encodeFrame(frame, gk::msg::utimeNow());
   frames_bus.publish(gk::msg::kFramesChannel, bad_frame.data(), static_cast<unsigned>(bad_frame.size()));
   frames_bus.publish(gk::msg::kFramesChannel, junk.data(), static_cast<unsigned>(junk.size()));
-  for (const char* url : {argv[1], argv[2]}) {
-    if (!gk::test::sendToUdpmGroup(url, gk::test::hostileLcmFragments(gk::msg::kPlanChannel))) {
-      std::fprintf(stderr, "lcm_inject: cannot send the hostile fragments to %s\n", url);
-      return 1;
+  // liblcm keeps a fragment's buffer only for a channel the process subscribes to: the
+  // fragments go on every channel a goalkeeper process listens to.
+  const std::vector<std::pair<const char*, std::vector<const char*>>> targets = {
+      {argv[1],
+       {gk::msg::kPlanChannel, gk::msg::kDetectionsChannel, gk::msg::kArmStatusChannel, gk::msg::kCalibrationChannel}},
+      {argv[2], {gk::msg::kFramesChannel}}};
+  for (const auto& [url, channels] : targets) {
+    for (const char* channel : channels) {
+      if (!gk::test::sendToUdpmGroup(url, gk::test::hostileLcmFragments(channel))) {
+        std::fprintf(stderr, "lcm_inject: cannot send the hostile fragments to %s\n", url);
+        return 1;
+      }
     }
   }
   std::printf("lcm_inject: bad messages published on %s, hostile LC03 fragments sent to both groups\n", argv[1]);

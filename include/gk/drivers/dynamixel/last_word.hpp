@@ -4,7 +4,8 @@
 ///
 /// Two paths, both writing the same bytes with write(2) to the serial port's descriptor:
 /// - a handler of the fatal signals (SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT), on its own
-///   stack, which then lets the process die of the signal as it would have;
+///   stack (the installing thread's), which writes it once and lets the process die of the
+///   signal at once, as it would have (its other threads may still be driving the bus);
 /// - a supervising parent (`superviseWithLastWord`) that outlives the arm process and
 ///   speaks when it ends, whatever ended it: SIGKILL and the kernel's OOM killer included,
 ///   which no handler sees.
@@ -19,9 +20,14 @@ namespace gk::dxl {
 inline constexpr std::size_t kLastWordMaxBytes = 256;
 
 /// Installs the fatal-signal path for `fd` and `packet` (at most kLastWordMaxBytes; the last
-/// installation wins). Returns false, with the reason in `error`, if a system call failed
+/// installation wins). The alternate stack is the calling thread's: call it from the thread
+/// that runs the arm. Returns false, with the reason in `error`, if a system call failed
 /// or the packet is too long.
 bool installFatalSignalLastWord(int fd, std::span<const std::uint8_t> packet, std::string& error);
+
+/// Stops the fatal-signal path from writing to `fd` (if it is the one installed): for the
+/// port's owner to call before it closes the descriptor, whose number may be reused.
+void disarmFatalSignalLastWord(int fd);
 
 /// Writes `packet` to `fd` twice, 5 ms apart (the first may land behind a packet the dead
 /// process left half-sent, which the servos then discard with it), and pauses 5 ms after.
@@ -38,7 +44,8 @@ enum class Supervision {
 /// parent never returns: it forwards SIGINT, SIGTERM and SIGHUP to the child (one sent while
 /// it forks waits, blocked, and is forwarded), waits for it, writes the last word whatever the
 /// child's end, and exits as the child did (its exit status, or 128 + the signal that
-/// killed it), after logging a line to stderr if a signal killed it. Call it before any
+/// killed it), after logging a line to stderr if a signal killed it (1 if it lost the
+/// child). SIGCHLD is set to its default action, so that the child can be waited for. Call it before any
 /// thread starts (fork copies only the calling thread).
 Supervision superviseWithLastWord(int fd, std::span<const std::uint8_t> packet, std::string& error);
 

@@ -72,8 +72,8 @@ std::vector<std::uint8_t> twice(const std::vector<std::uint8_t>& w) {
   return t;
 }
 
-// A crash (here SIGSEGV and an abort) writes the word, twice, and the process still dies of
-// its signal, as it would have without the handler.
+// A crash (here SIGSEGV and an abort) writes the word once (the supervisor writes it again
+// when the process is dead) and the process still dies of its signal, as without the handler.
 TEST(LastWord, FatalSignalWritesTheWordThenDiesOfIt) {
   for (const int sig : {SIGSEGV, SIGABRT}) {
     const Ended e = forked([sig](int fd, int) {
@@ -84,7 +84,7 @@ TEST(LastWord, FatalSignalWritesTheWordThenDiesOfIt) {
     });
     ASSERT_TRUE(WIFSIGNALED(e.status)) << "signal " << sig << ", exit " << WEXITSTATUS(e.status);
     EXPECT_EQ(WTERMSIG(e.status), sig);
-    EXPECT_EQ(e.bytes, twice(word())) << "signal " << sig;
+    EXPECT_EQ(e.bytes, word()) << "signal " << sig;
   }
 }
 
