@@ -77,8 +77,9 @@ TEST(LcmGuard, UdpmReceiverSurvivesTheHostileDatagram) {
   }
   int control_status = 0;
   ASSERT_EQ(::waitpid(control, &control_status, 0), control);
-  ASSERT_TRUE(WIFSIGNALED(control_status) || (WIFEXITED(control_status) && WEXITSTATUS(control_status) == 0));
-  EXPECT_TRUE(WIFSIGNALED(control_status))
+  ASSERT_FALSE(WIFEXITED(control_status) && WEXITSTATUS(control_status) == 3) << "could not send the fragments";
+  // Dead of SIGSEGV, or (AddressSanitizer builds) stopped by the sanitizer's report, exit 1.
+  EXPECT_FALSE(WIFEXITED(control_status) && WEXITSTATUS(control_status) == 0)
       << "an unfiltered liblcm receiver survived the hostile fragments: is liblcm newer than 1.3.1 (fixed)?";
   lcm::LCM lcm(url);
   ASSERT_TRUE(lcm.good());
