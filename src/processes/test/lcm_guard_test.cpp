@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gk/processes/lcm_subscribe.hpp"
 #include "hostile_lcm.hpp"
 
 namespace gk {
@@ -20,6 +21,13 @@ namespace {
 
 using test::lcmFragment;
 using test::put32;
+
+// Records the sizes of the messages it is handed (subscribed through subscribeLcm, which
+// UBSan's vptr check accepts where liblcm's C++ wrapper's cast is not).
+struct Sink {
+  std::vector<std::size_t> sizes;
+  void on(const void*, std::size_t size, const std::string&) { sizes.push_back(size); }
+};
 
 bool passes(const std::vector<unsigned char>& b) { return lcmDatagramPasses(b.data(), b.size()); }
 
@@ -62,34 +70,38 @@ TEST(LcmGuard, UdpmReceiverSurvivesTheHostileDatagram) {
     lcm::LCM probe(url);
     if (!probe.good()) GTEST_SKIP() << "LCM multicast does not open on this machine (" << url << ")";
   }
-  const pid_t control = ::fork();
-  ASSERT_GE(control, 0);
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer the control's corrupted heap makes no dependable end: not run.
+  const bool with_control = false;
+#else
+  const bool with_control = true;
+#endif
+  const pid_t control = with_control ? ::fork() : -2;
+  ASSERT_NE(control, -1);
   if (control == 0) {
     lcm::LCM bare(url);
-    struct Nothing {
-      void on(const lcm::ReceiveBuffer*, const std::string&) {}
-    } nothing;
-    bare.subscribe("GK_GUARD_TEST", &Nothing::on, &nothing);
+    Sink nothing;
+    const LcmSubscription held = subscribeLcm<Sink, &Sink::on>(bare, "GK_GUARD_TEST", &nothing);
     bare.getFileno();
     if (!test::sendToUdpmGroup(url, test::hostileLcmFragments("GK_GUARD_TEST"))) std::_Exit(3);
     for (int k = 0; k < 20; ++k) bare.handleTimeout(50);
     std::_Exit(0);
   }
   int control_status = 0;
-  ASSERT_EQ(::waitpid(control, &control_status, 0), control);
-  ASSERT_FALSE(WIFEXITED(control_status) && WEXITSTATUS(control_status) == 3) << "could not send the fragments";
-  // Dead of SIGSEGV, or (AddressSanitizer builds) stopped by the sanitizer's report, exit 1.
-  EXPECT_FALSE(WIFEXITED(control_status) && WEXITSTATUS(control_status) == 0)
-      << "an unfiltered liblcm receiver survived the hostile fragments: is liblcm newer than 1.3.1 (fixed)?";
+  if (control > 0) {
+    ASSERT_EQ(::waitpid(control, &control_status, 0), control);
+  }
+  if (control > 0) {
+    ASSERT_FALSE(WIFEXITED(control_status) && WEXITSTATUS(control_status) == 3) << "could not send the fragments";
+    EXPECT_TRUE(WIFSIGNALED(control_status))
+        << "an unfiltered liblcm receiver survived the hostile fragments: is liblcm newer than 1.3.1 (fixed)?";
+  }
   lcm::LCM lcm(url);
   ASSERT_TRUE(lcm.good());
   std::string error;
   ASSERT_TRUE(guardLcmReceive(lcm, url, error)) << error;
-  struct Sink {
-    std::vector<std::size_t> sizes;
-    void on(const lcm::ReceiveBuffer* rbuf, const std::string&) { sizes.push_back(rbuf->data_size); }
-  } sink;
-  lcm.subscribe("GK_GUARD_TEST", &Sink::on, &sink);
+  Sink sink;
+  const LcmSubscription held = subscribeLcm<Sink, &Sink::on>(lcm, "GK_GUARD_TEST", &sink);
 
   ASSERT_TRUE(test::sendToUdpmGroup(url, test::hostileLcmFragments("GK_GUARD_TEST")));
 
