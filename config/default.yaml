@@ -371,6 +371,10 @@ sim:
     depth_noise_correlation_px: 0.0  # px, Gaussian correlation of the depth noise; 0 = independent pixels
     depth_static_subpixel: 0.0  # px of disparity RMS of the fixed-pattern depth error, the same every frame; 0 = none
     depth_static_correlation_px: 1.45  # px, Gaussian blur of the fixed-pattern depth error
+    depth_range_correlation_px: 0.0  # px, Gaussian blur of the range-grown depth noise; 0 = the same field as the rest
+    depth_static_fade_start: 0.0  # m, range from which the fixed pattern's RMS ramps to depth_static_far_subpixel
+    depth_static_fade_end: 0.0  # m, range at which it reaches it; <= fade_start: no ramp
+    depth_static_far_subpixel: 0.0  # px of disparity RMS of the fixed pattern beyond depth_static_fade_end
     disparity_step: 0.0  # px, disparity quantisation step; 0 = none
     hole_probability: 0.005  # probability of a lone random depth hole per pixel
     hole_cluster_rate: 0.0  # clusters of depth holes per million pixels

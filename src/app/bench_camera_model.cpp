@@ -31,11 +31,13 @@ std::string binsJson(const DepthStats& s) {
     const DepthBinStats& x = s.bins[b];
     j += fmt::format(
         "{}{{\"z_lo_m\": {}, \"z_hi_m\": {}, \"z_median_m\": {}, \"incidence_deg\": {}, \"blocks\": {}, "
-        "\"sigma_plane_mm\": {}, \"sigma_temporal_mm\": {}, \"lag1\": {}, \"lag1_temporal\": {}, \"static_fraction\": {}, "
+        "\"sigma_plane_mm\": {}, \"sigma_temporal_mm\": {}, \"lag1\": {}, \"lag1_temporal\": {}, \"lag8_temporal\": {}, "
+        "\"static_fraction\": {}, "
         "\"patch_pixels\": {}, \"patches\": {}, \"sigma_patch_mm\": {}, \"sigma_formula_mm\": {}, "
         "\"subpixel_effective_px\": {}}}",
         b ? ", " : "", num(x.z_lo), num(x.z_hi), num(x.z_median), num(x.incidence_deg), x.blocks,
-        num(1e3 * x.sigma_plane), num(1e3 * x.sigma_temporal), num(x.lag1), num(x.lag1_temporal), num(x.static_fraction),
+        num(1e3 * x.sigma_plane), num(1e3 * x.sigma_temporal), num(x.lag1), num(x.lag1_temporal), num(x.lag8_temporal),
+        num(x.static_fraction),
         x.patch_pixels, x.patches, num(1e3 * x.sigma_patch), num(1e3 * x.sigma_formula), num(x.subpixel_effective));
   }
   return j + "]";
@@ -94,12 +96,13 @@ int runBenchCameraModel(const BenchCameraModelOptions& options) {
 
   std::printf("camera model: %s (%d depth frames) against the rendered D435 (seed %llu)\n", options.bag.c_str(),
               real.frames, static_cast<unsigned long long>(seed));
-  std::printf("%-8s %7s %6s %9s %9s %9s %9s %7s %7s %9s %7s %7s\n", "range_m", "inc_deg", "blocks", "sig_pl", "sig_t",
-              "lag1", "lag1_t", "static", "patch", "sig_pat", "formula", "subpx");
+  std::printf("%-8s %7s %6s %9s %9s %9s %9s %7s %7s %7s %9s %7s %7s\n", "range_m", "inc_deg", "blocks", "sig_pl",
+              "sig_t", "lag1", "lag1_t", "lag8_t", "static", "patch", "sig_pat", "formula", "subpx");
   for (const DepthBinStats& b : real.bins) {
     if (b.blocks == 0) continue;
-    std::printf("%-8.2f %7.1f %6d %9.2f %9.2f %9.3f %9.3f %7.2f %7d %9.2f %7.2f %7.3f\n", b.z_median, b.incidence_deg,
-                b.blocks, 1e3 * b.sigma_plane, 1e3 * b.sigma_temporal, b.lag1, b.lag1_temporal, b.static_fraction,
+    std::printf("%-8.2f %7.1f %6d %9.2f %9.2f %9.3f %9.3f %7.2f %7.2f %7d %9.2f %7.2f %7.3f\n", b.z_median,
+                b.incidence_deg, b.blocks, 1e3 * b.sigma_plane, 1e3 * b.sigma_temporal, b.lag1, b.lag1_temporal,
+                b.lag8_temporal, b.static_fraction,
                 b.patch_pixels,
                 1e3 * b.sigma_patch, 1e3 * b.sigma_formula, b.subpixel_effective);
   }

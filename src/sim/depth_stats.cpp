@@ -310,7 +310,7 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
   out.frames = static_cast<int>(frames.size());
   out.bins.resize(nbins);
   struct Acc {
-    double r2 = 0, rr = 0, rp = 0, d2 = 0, dd = 0, dp = 0, s00 = 0, s01 = 0, s11 = 0;
+    double r2 = 0, rr = 0, rp = 0, d2 = 0, dd = 0, dp = 0, d8 = 0, dp8 = 0, s00 = 0, s01 = 0, s11 = 0;
     std::int64_t nr = 0, nd = 0;
     std::vector<double> z, inc;
   };
@@ -352,6 +352,15 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
       };
       if ((u + 1) % B != 0) pair(i + 1);
       if ((v + 1) % B != 0) pair(i + uW);
+      const auto pair8 = [&](std::size_t j) {
+        if (!std::isnan(dif[i]) && !std::isnan(dif[j])) {
+          a.d8 += static_cast<double>(dif[i]) * dif[j];
+          a.dp8 += 0.5 * (static_cast<double>(dif[i]) * dif[i] + static_cast<double>(dif[j]) * dif[j]);
+        }
+      };
+      constexpr int kLag = 8;
+      if (u % B + kLag < B) pair8(i + kLag);
+      if (v % B + kLag < B) pair8(i + kLag * uW);
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -368,6 +377,7 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
     s.lag1 = a.rp > 0 ? a.rr / a.rp : nan;
     s.sigma_temporal = a.nd > 0 ? std::sqrt(a.d2 / static_cast<double>(a.nd) / 2.0) : nan;
     s.lag1_temporal = a.dp > 0 ? a.dd / a.dp : nan;
+    s.lag8_temporal = a.dp8 > 0 ? a.d8 / a.dp8 : nan;
     s.static_fraction = a.s00 > 0 && a.s11 > 0 ? a.s01 / std::sqrt(a.s00 * a.s11) : nan;
     s.sigma_formula = a.z.empty() ? nan : intelDepthSigma(s.z_median, 0.08, fx, o.baseline);
     const double sig = two ? s.sigma_temporal : s.sigma_plane;
@@ -554,6 +564,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
         const auto sq = [](double x) { return x * x; };
         if (k == 0) {
           acc.sigma_plane = acc.sigma_temporal = acc.sigma_patch = acc.lag1 = acc.lag1_temporal = 0.0;
+          acc.lag8_temporal = 0.0;
           acc.static_fraction = 0.0;
           acc.blocks = 0;
           acc.patches = 0;
@@ -563,6 +574,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
         acc.sigma_patch += one.patches > 0 ? n * sq(one.sigma_patch) : 0.0;
         acc.lag1 += n * one.lag1;
         acc.lag1_temporal += n * one.lag1_temporal;
+        acc.lag8_temporal += n * one.lag8_temporal;
         acc.static_fraction += n * one.static_fraction;
         acc.blocks += one.blocks;
         acc.patches += one.patches;
@@ -585,6 +597,7 @@ DepthStats renderedDepthStats(const DepthStats& real, const CameraConfig& camera
       acc.sigma_patch = acc.patches > 0 ? std::sqrt(acc.sigma_patch / w) : std::numeric_limits<double>::quiet_NaN();
       acc.lag1 /= w;
       acc.lag1_temporal /= w;
+      acc.lag8_temporal /= w;
       acc.static_fraction /= w;
       acc.subpixel_effective = 0.08 * acc.sigma_temporal / acc.sigma_formula;
     }
@@ -638,6 +651,7 @@ std::vector<DepthStatCheck> compareDepthStats(const DepthStats& real, const Dept
     add("sigma_temporal_mm", r.z_median, 1e3 * r.sigma_temporal, 1e3 * s.sigma_temporal, 0.25, false);
     add("lag1", r.z_median, r.lag1, s.lag1, 0.25, false);
     add("lag1_temporal", r.z_median, r.lag1_temporal, s.lag1_temporal, 0.25, false);
+    add("lag8_temporal", r.z_median, r.lag8_temporal, s.lag8_temporal, 0.25, false);
     add("static_fraction", r.z_median, r.static_fraction, s.static_fraction, 0.25, false);
     if (r.patches > 0) add("sigma_patch_mm", r.z_median, 1e3 * r.sigma_patch, 1e3 * s.sigma_patch, 1.5, true);
   }

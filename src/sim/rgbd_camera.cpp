@@ -224,6 +224,10 @@ struct D435Renderer::Impl {
   static constexpr int kTileBits = 10;
   static constexpr int kTile = 1 << kTileBits;
   std::vector<float> noise_tile;
+  // The same for the part of the noise that grows with range (depth_range_correlation_px;
+  // empty: that part rides on depth_noise), and its frame's window.
+  std::vector<float> range_tile;
+  std::vector<float> range_noise;
   // The fixed-pattern depth error, one unit-variance value per depth pixel (empty: none).
   std::vector<float> static_noise;
   // sec θ - 1 of each depth pixel's surface (incidence(); zeros unless depth_subpixel_incidence).
@@ -285,6 +289,12 @@ struct D435Renderer::Impl {
     if (cfg.depth_noise_correlation_px > 0.0)
       noise_tile = correlatedTile(static_cast<std::uint64_t>(sim.seed), 0x44455054484E4F49ull,  // "DEPTHNOI"
                                   cfg.depth_noise_correlation_px);
+    if (cfg.depth_range_correlation_px > 0.0) {
+      if (!cfg.depth_noise_in_disparity)
+        throw std::invalid_argument("sim.render.depth_range_correlation_px needs sim.render.depth_noise_in_disparity");
+      range_tile = correlatedTile(static_cast<std::uint64_t>(sim.seed), 0x52414E47454E4F49ull,  // "RANGENOI"
+                                  cfg.depth_range_correlation_px);
+    }
     fB = camera.depth.fx * camera.baseline;
 
     const std::size_t n = static_cast<std::size_t>(camera.depth.width) * static_cast<std::size_t>(camera.depth.height);
@@ -293,6 +303,7 @@ struct D435Renderer::Impl {
     depth_id.resize(n);
     depth_drop.resize(n);
     depth_noise.resize(n);
+    if (!range_tile.empty()) range_noise.resize(n);
     depth_sec.assign(n, 0.0f);
     if (cfg.depth_subpixel_incidence > 0.0) inv_depth.resize(n);
     if (cfg.depth_subpixel_incidence > 0.0 && !cfg.depth_noise_in_disparity)
@@ -414,16 +425,16 @@ struct D435Renderer::Impl {
     return tile;
   }
 
-  // depth_noise from the tile: a window at a random offset, random sign.
-  void tileNoise(Rng& bits) {
+  // A frame's noise from a tile: a window at a random offset, random sign.
+  void tileNoise(Rng& bits, const std::vector<float>& tile, std::vector<float>& noise) {
     const std::uint64_t r = bits.next();
     const std::size_t T = kTile, mask = T - 1;
     const std::size_t ox = r & mask, oy = (r >> kTileBits) & mask;
     const float sign = ((r >> (2 * kTileBits)) & 1u) ? -1.0f : 1.0f;
     const std::size_t W = static_cast<std::size_t>(camera.depth.width), H = static_cast<std::size_t>(camera.depth.height);
     for (std::size_t v = 0; v < H; ++v) {
-      const float* row = noise_tile.data() + ((v + oy) & mask) * T;
-      float* dst = depth_noise.data() + v * W;
+      const float* row = tile.data() + ((v + oy) & mask) * T;
+      float* dst = noise.data() + v * W;
       // Two contiguous runs (the window may wrap), so that the copy vectorises.
       std::size_t u = 0;
       while (u < W) {
@@ -984,7 +995,8 @@ struct D435Renderer::Impl {
     // not, so that what the scene shows never shifts the noise of other pixels.
     const std::size_t n = depth_t.size();
     if (noise_tile.empty()) drawTable(depth_noise.data(), n, normal_table.data(), bits);
-    else tileNoise(bits);
+    else tileNoise(bits, noise_tile, depth_noise);
+    if (!range_tile.empty()) tileNoise(bits, range_tile, range_noise);
     const float zmin = static_cast<float>(camera.min_range);
     const float zmax = static_cast<float>(camera.max_range);
     const float units = 1000.0f;  // depth units per metre (depth_scale 0.001)
@@ -1010,11 +1022,25 @@ struct D435Renderer::Impl {
       const float sf = fixed ? static_cast<float>(cfg.depth_static_subpixel) : 0.0f;
       const float s2 = static_cast<float>(cfg.depth_noise_scale * cfg.depth_subpixel_incidence);
       const float* __restrict sec = depth_sec.data();
+      // The range-grown part on its own field (rsel 1), or on the frame's, in the same sum
+      // as before that field existed (rsel 0: the same bytes).
+      const float* __restrict er = range_tile.empty() ? e : range_noise.data();
+      const float rsel = range_tile.empty() ? 0.0f : 1.0f;
+      // The fixed pattern's RMS goes linearly from depth_static_subpixel at fade_start to
+      // depth_static_far_subpixel at fade_end (constant outside); no ramp if end <= start.
+      const bool ramp = cfg.depth_static_fade_end > cfg.depth_static_fade_start;
+      const float fa = ramp ? static_cast<float>(cfg.depth_static_fade_start) : kFar;
+      const float f_inv = ramp ? static_cast<float>(1.0 / (cfg.depth_static_fade_end - cfg.depth_static_fade_start)) : 0.0f;
+      const float sf_far = fixed ? static_cast<float>(cfg.depth_static_far_subpixel) : 0.0f;
       for (std::size_t i = 0; i < n; ++i) {
         const float z = tz[i] < kFar ? tz[i] : kFar;
         const float zk = z - knee;  // computed, then selected: a conditional subtraction would not vectorise
         const float beyond = zk > 0.0f ? zk : 0.0f;
-        const float dn = fb / z + (s0 + s1 * beyond + s2 * sec[i]) * e[i] + sf * fp[i];
+        const float fr = (z - fa) * f_inv;  // clamped by selects, so that the loop vectorises
+        const float fc = fr > 0.0f ? (fr < 1.0f ? fr : 1.0f) : 0.0f;
+        const float grown = s1 * beyond;
+        const float dn = fb / z + (s0 + (1.0f - rsel) * grown + s2 * sec[i]) * e[i] + rsel * grown * er[i] +
+                         (sf + (sf_far - sf) * fc) * fp[i];
         // Round to the nearest step by truncation (dn >= 0 where it matters; negative
         // disparities truncate to 0 and are dropped).
         const float q = static_cast<float>(static_cast<int>(dn * inv_step + 0.5f)) * step;

@@ -150,7 +150,7 @@ struct CameraModelConfig {
   double depth_subpixel_knee = 0.5;  ///< Metres: the subpixel is camera.subpixel up to here [0.5].
   /// Pixels: the depth noise's correlation length (sim.render.depth_noise_correlation_px). The
   /// N pixels on a ball then average to N_eff = 1 + N / (4 pi l^2) independent ones, not N
-  /// [realistic: 3.2]. 0 = independent pixels (N_eff = N).
+  /// [realistic: 3.8, the renderer's]. 0 = independent pixels (N_eff = N).
   double depth_noise_correlation_px = 0.0;
   /// Metres: a centre whose range error drawn exceeds this is a miss (the sphere fit fails its
   /// inlier test where the depth noise over the ball is large) [realistic: 0.045]. 0 = off.
@@ -264,7 +264,8 @@ struct RenderConfig {
   /// Pixels of disparity RMS gained per metre of range beyond depth_subpixel_knee, on top
   /// of camera.subpixel (0.08): fitted with depth_subpixel_incidence to the real D435
   /// recording's temporal σ at 0.5-2.4 m (`goalkeeper bench camera-model`, docs/physics.md)
-  /// [D]. 0 = Intel's constant subpixel [realistic: 0.044].
+  /// [D]. With depth_range_correlation_px it is drawn on its own field, so it adds to the
+  /// rest in quadrature, not in amplitude. 0 = Intel's constant subpixel [realistic: 0.11].
   double depth_subpixel_slope = 0.0;
   /// Metres: the subpixel is camera.subpixel up to here [realistic: 1.0, D].
   double depth_subpixel_knee = 0.5;
@@ -277,9 +278,19 @@ struct RenderConfig {
   /// surface beyond 72° to fit it to (a ball's limb and the far felt reach 90°).
   double depth_incidence_max_deg = 72.0;
   /// Pixels: the depth noise is white noise blurred by a Gaussian of this σ (spatially
-  /// correlated, as the real D435's: lag-1 autocorrelation 0.98 of two frames' difference at
-  /// 1-2.4 m gives 3.2 px) [D]. 0 = independent per-pixel noise [realistic: 3.2].
+  /// correlated, as the real D435's: the autocorrelation of two frames' difference is
+  /// 0.90-0.98 at a lag of 1 px and 0.31-0.35 at 8 px at 0.5-1.45 m, which a blur of
+  /// 3.8 px gives) [D]. 0 = independent per-pixel noise [realistic: 3.8].
   double depth_noise_correlation_px = 0.0;
+  /// Pixels: the part of the disparity noise that grows with range (depth_subpixel_slope's)
+  /// is white noise blurred by a Gaussian of this σ, drawn apart from the rest: in Intel's
+  /// recording the frame-to-frame error's ball-patch and 16-px-block means grow with range
+  /// (0.05-0.07 px at 0.5-0.75 m, 0.1 px at 1.75-2.4 m) while what a block's plane leaves
+  /// stays at 0.05-0.09 px, and the autocorrelation of the two frames' difference at 8 px
+  /// rises from 0.31-0.35 to 0.52 on the painted wall at 1.76 m [D: 4.5 px, fitted with
+  /// the slope]. Needs depth_noise_in_disparity. 0 = the same field as the rest
+  /// (depth_noise_correlation_px) [realistic: 4.5].
+  double depth_range_correlation_px = 0.0;
   /// Pixels of disparity RMS of a fixed-pattern error: the part of a D4's stereo error that
   /// a static scene shows the same in every frame (the projector's dots and the matcher's
   /// bias sit still in the image). In Intel's recording 67-79 % of the plane residual at
@@ -292,6 +303,17 @@ struct RenderConfig {
   /// recording's common residual has a lag-1, 2, 4 autocorrelation of 0.89, 0.63, 0.1-0.16:
   /// a Gaussian autocorrelation of σ 2.05 px, i.e. a blur of 1.45 px) [D].
   double depth_static_correlation_px = 1.45;
+  /// Metres: from depth_static_fade_start to depth_static_fade_end the fixed pattern's RMS
+  /// goes linearly from depth_static_subpixel to depth_static_far_subpixel, and stays there
+  /// beyond. In the recording 67-77 % of the plane residual is common to both frames at
+  /// 0.5-1.45 m (0.09-0.11 px; a white wall, a whiteboard and a bag), 32-41 % at 1.75-2.4 m
+  /// (0.04-0.065 px; the painted wall): the projector's fixed dots fade on a far plain
+  /// surface, as its light does (1/z^2). The one recording cannot tell range from surface;
+  /// the renderer takes it as range [D, docs/physics.md]. end <= start: no ramp
+  /// [realistic: 1.45, 1.75, 0.045].
+  double depth_static_fade_start = 0.0;
+  double depth_static_fade_end = 0.0;
+  double depth_static_far_subpixel = 0.0;  ///< Pixels of disparity RMS beyond depth_static_fade_end.
   /// Pixels: disparity is reported in steps of this (the D4's 1/32 px subpixel) [D]; 0 = off
   /// [realistic: 1/32].
   double disparity_step = 0.0;
@@ -445,6 +467,14 @@ struct RenderConfig {
             "px of disparity RMS of the fixed-pattern depth error, the same every frame; 0 = none");
     v.value("depth_static_correlation_px", depth_static_correlation_px, Range{0.1, 20.0},
             "px, Gaussian blur of the fixed-pattern depth error");
+    v.value("depth_range_correlation_px", depth_range_correlation_px, Range{0.0, 20.0},
+            "px, Gaussian blur of the range-grown depth noise; 0 = the same field as the rest");
+    v.value("depth_static_fade_start", depth_static_fade_start, Range{0.0, 20.0},
+            "m, range from which the fixed pattern's RMS ramps to depth_static_far_subpixel");
+    v.value("depth_static_fade_end", depth_static_fade_end, Range{0.0, 20.0},
+            "m, range at which it reaches it; <= fade_start: no ramp");
+    v.value("depth_static_far_subpixel", depth_static_far_subpixel, Range{0.0, 1.0},
+            "px of disparity RMS of the fixed pattern beyond depth_static_fade_end");
     v.value("disparity_step", disparity_step, Range{0.0, 1.0}, "px, disparity quantisation step; 0 = none");
     v.value("hole_probability", hole_probability, Range{0.0, 1.0}, "probability of a lone random depth hole per pixel");
     v.value("hole_cluster_rate", hole_cluster_rate, Range{0.0, 10000.0}, "clusters of depth holes per million pixels");

@@ -42,6 +42,10 @@ struct DepthBinStats {
   double sigma_temporal = 0.0;    ///< RMS of (z1 - z2) / √2 over pixels valid in both of two frames.
   double lag1 = 0.0;              ///< Lag-1 autocorrelation of the plane residual (rows and columns).
   double lag1_temporal = 0.0;     ///< The same of z1 - z2.
+  /// Autocorrelation of z1 - z2 at a lag of 8 pixels (pairs within a block): how far the
+  /// frame-to-frame error's correlation reaches, which decides how much of it a ball-sized
+  /// patch keeps.
+  double lag8_temporal = 0.0;
   /// Correlation of the two frames' plane residuals (each frame about its own plane): the
   /// share of the residual's variance the scene shows the same in both, a fixed pattern
   /// (or the surface's own shape). NaN with one frame.

@@ -15,11 +15,15 @@ namespace preset_detail {
 // both the realistic and the hard world.
 inline constexpr std::string_view kMeasuredRenderer[] = {
     "sim.render.depth_noise_in_disparity=true",
-    "sim.render.depth_subpixel_slope=0.044",
+    "sim.render.depth_subpixel_slope=0.11",
     "sim.render.depth_subpixel_knee=1.0",
     "sim.render.depth_subpixel_incidence=0.0225",
     "sim.render.depth_static_subpixel=0.1",
-    "sim.render.depth_noise_correlation_px=3.2",
+    "sim.render.depth_static_fade_start=1.45",
+    "sim.render.depth_static_fade_end=1.75",
+    "sim.render.depth_static_far_subpixel=0.045",
+    "sim.render.depth_noise_correlation_px=3.8",
+    "sim.render.depth_range_correlation_px=4.5",
     "sim.render.disparity_step=0.03125",
     "sim.render.hole_probability=0.0018",
     "sim.render.hole_cluster_rate=36.6",
@@ -76,7 +80,7 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     "sim.camera_model.miss_correlation=0.0",
     "sim.camera_model.depth_noise_scale=1.1",
     "sim.camera_model.depth_subpixel_slope=0.049",
-    "sim.camera_model.depth_noise_correlation_px=3.2",
+    "sim.camera_model.depth_noise_correlation_px=3.8",
     "sim.camera_model.range_reject=0.045",
     "sim.camera_model.range_bias=0.35",
     // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).

@@ -27,16 +27,14 @@ struct KnownGap {
 };
 
 const std::vector<KnownGap> kGaps = {
-    {"sigma_plane_mm", 1.6, 2.0, 0.8, 2.0,
-     "the painted wall at 1.76 m: its noise has more power beyond a 16-px block than the renderer's 3.2-px Gaussian "
-     "(the plane residual's moving part is 0.43 of its temporal σ, the renderer's 0.6) and a third of the fixed "
-     "pattern the other surfaces show (0.04 px of disparity, against 0.1)"},
-    {"static_fraction", 1.6, 2.0, 0.8, 2.2, "the painted wall's fixed pattern: see sigma_plane_mm at 1.76 m"},
-    {"sigma_plane_mm", 2.2, 2.8, 0.8, 1.8,
-     "the 2.36 m surfaces (9 blocks): as the painted wall, the plane residual's moving part is 0.39 of the temporal "
-     "σ, the renderer's 0.6"},
+    {"static_fraction", 1.85, 2.8, 0.4, 1.6,
+     "the painted wall's fixed pattern beyond 1.85 m (30 and 9 blocks): 0.065 and 0.055 px of disparity against "
+     "0.04 px at 1.76 m (462 blocks), which the renderer's one far value (0.045 px) follows"},
+    {"lag8_temporal", 0.95, 1.3, 0.5, 1.5,
+     "the 72-degree surfaces at 1.08 m: their frame-to-frame error reaches farther (0.47 at 8 px) than the "
+     "renderer's, whose incidence term rides on the fine field"},
     {"edge_foreground_pct", NAN, NAN, 0.5, 3.0,
-     "the renderer's step pixels keep more of the near depth (10 %) and less of the far (3.6 %) than the recording's "
+     "the renderer's step pixels keep more of the near depth (10 %) and less of the far (3.8 %) than the recording's "
      "(4.9 %, 8.3 %); their invalid and intermediate shares match"},
     {"edge_background_pct", NAN, NAN, 0.3, 2.0, "see edge_foreground_pct"},
 };
@@ -69,7 +67,7 @@ TEST(CameraRealism, RenderedDepthMatchesRecording) {
   const SimConfig sim = loadConfigFromString("", "test", {"sim.preset=realistic"}).sim;
   const DepthStats rendered = renderedDepthStats(real, camera, sim, 1, o);
   const std::vector<DepthStatCheck> checks = compareDepthStats(real, rendered);
-  ASSERT_GE(checks.size(), 36u);  // six ranges of six statistics, holes and edges
+  ASSERT_GE(checks.size(), 42u);  // six ranges of seven statistics, holes and edges
   int gaps = 0;
   for (const DepthStatCheck& c : checks) {
     const std::string what = c.statistic + " at " + (std::isnan(c.range_m) ? "all ranges" : std::to_string(c.range_m)) +

@@ -51,11 +51,13 @@ TEST(DetectionModelFit, AgreesWithRenderedDetectorOnRealistic) {
     ASSERT_EQ(r.counted, m.counted);  // the same truth
     const bool fast = r.speed_min >= 4.0;
     const bool far = r.range_min >= 2.0;
-    // Recall: 8 points; 12 for 4-6 m/s, whose blur misses come in whole sequences (lag-1
-    // 0.4-0.6), so that ~50 sequences give each sensor a standard error of ~5 points. Beyond
-    // 2 m 14 points, and 32 for fast balls (docs/physics.md, known gaps).
+    // Recall: 8 points; 17 below for 4-6 m/s, whose blur misses come in whole sequences
+    // (lag-1 0.4-0.6), so that ~50 sequences give each sensor a standard error of ~5 points
+    // and their difference ~7 (17: 2.5 of them; bench detection-model's 150 sequences a cell
+    // put the model 2-4 points below the rendered detector there). Beyond 2 m 14 points above,
+    // and 32 for fast balls (docs/physics.md, known gaps).
     const double d_recall = m.recall() - r.recall();
-    EXPECT_GE(d_recall, fast ? -0.12 : -0.08);
+    EXPECT_GE(d_recall, fast ? -0.17 : -0.08);
     EXPECT_LE(d_recall, far ? (fast ? 0.32 : 0.14) : (fast ? 0.12 : 0.08));
     // Centre RMS within 30 % along the line of sight and across it; 40 % for 4-6 m/s, where
     // the rendered detector's centre also moves with the blur (docs/physics.md).

@@ -172,17 +172,36 @@ void expectNoise(const SimConfig& base, double distance, double expected_mm, dou
   EXPECT_NEAR(sum_mean / frames, mean_mm, 0.5);
 }
 
-// The realistic preset's model: disparity noise of camera.subpixel + slope * (z - knee) pixels
-// (the wall is fronto-parallel: the incidence term adds below 0.1 %), the fixed pattern's,
-// disparity steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2); fB / (d + e) is
-// biased by z σ_d^2 / d^2.
+// Pixels^2: the variance of the frame's disparity noise at depth z with `inc` pixels of
+// incidence term: camera.subpixel + inc on one field, the range-grown part on its own
+// (in quadrature) or, without depth_range_correlation_px, on the same (in amplitude).
+double frameDisparityVariance(const CameraConfig& cam, const RenderConfig& r, double z, double inc) {
+  const double fine = cam.subpixel + inc;
+  const double grown = r.depth_subpixel_slope * std::max(0.0, z - r.depth_subpixel_knee);
+  return r.depth_range_correlation_px > 0.0 ? fine * fine + grown * grown : (fine + grown) * (fine + grown);
+}
+
+// Pixels: the fixed pattern's RMS at depth z (its ramp from depth_static_fade_start to _end).
+double staticSubpixel(const RenderConfig& r, double z) {
+  if (r.depth_static_fade_end <= r.depth_static_fade_start) return r.depth_static_subpixel;
+  const double t = std::clamp((z - r.depth_static_fade_start) / (r.depth_static_fade_end - r.depth_static_fade_start), 0.0, 1.0);
+  return r.depth_static_subpixel + t * (r.depth_static_far_subpixel - r.depth_static_subpixel);
+}
+
+// The realistic preset's model: the frame's disparity noise (frameDisparityVariance; the
+// wall is fronto-parallel: the incidence term adds below 0.1 %), the fixed pattern's at this
+// range, disparity steps (variance step^2 / 12) and rounding to 1 mm (1/12 mm^2);
+// fB / (d + e) is biased by z σ_d^2 / d^2.
 void expectNoiseMatchesModel(double distance) {
-  const SimConfig sim = test::realisticSim();
+  SimConfig sim = test::realisticSim();
+  // One independent field (expectNoise's): a correlated one's mean over the patch wanders.
+  sim.render.depth_noise_correlation_px = 0.0;
+  sim.render.depth_range_correlation_px = 0.0;
   const CameraConfig cam;
   const RenderConfig& r = sim.render;
   const double fB = cam.depth.fx * cam.baseline;
-  const double sub = cam.subpixel + r.depth_subpixel_slope * std::max(0.0, distance - r.depth_subpixel_knee);
-  const double var_d = sub * sub + r.depth_static_subpixel * r.depth_static_subpixel +
+  const double sf = staticSubpixel(r, distance);
+  const double var_d = frameDisparityVariance(cam, r, distance, 0.0) + sf * sf +
                        r.disparity_step * r.disparity_step / 12.0;  // px^2
   const double mm_per_px = 1000.0 * distance * distance / fB;
   const double d = fB / distance;
@@ -327,6 +346,73 @@ TEST(D435Renderer, FixedPatternIsTheSameEveryFrame) {
   EXPECT_NEAR(corr[1], 0.0, 0.03);
 }
 
+// The fixed pattern fades with range as configured: with no frame noise, two frames of a
+// wall differ by nothing, and the disparity error is the pattern alone, of RMS
+// depth_static_subpixel up to fade_start, depth_static_far_subpixel beyond fade_end, and in
+// between on the line (1.6 m: halfway).
+TEST(D435Renderer, FixedPatternFadesWithRange) {
+  for (const double z : {1.2, 1.6, 2.2}) {
+    CameraConfig cam;
+    SimConfig sim = test::realisticSim();
+    wallScene(z, cam, sim);
+    RenderConfig& r = sim.render;
+    r.hole_probability = 0.0;
+    r.hole_cluster_rate = 0.0;
+    r.disparity_step = 0.0;
+    r.depth_noise_scale = 0.0;  // no frame noise: what is left is the fixed pattern
+    r.depth_static_subpixel = 0.1;
+    r.depth_static_fade_start = 1.4;
+    r.depth_static_fade_end = 1.8;
+    r.depth_static_far_subpixel = 0.04;
+    SimConfig quiet = quietSim();
+    wallScene(z, cam, quiet);
+    const EmptyFrames w = emptyFrames(cam, sim, quiet, 7);
+    double rms = 0.0, rms_t = 0.0, expected = 0.0, corr = 0.0;
+    disparityErrors(cam, w.truth, w.f, w.g, [](int, int) { return 0.0; }, rms, rms_t, expected, corr);
+    const double want = z < 1.4 ? 0.1 : (z > 1.8 ? 0.04 : 0.07);
+    // The 1 mm rounding adds fB / z^2 * 1 mm / sqrt(12) in quadrature (0.0023 px at 1.6 m).
+    const double rounding = 1e-3 * cam.depth.fx * cam.baseline / (z * z) / std::sqrt(12.0);
+    EXPECT_NEAR(rms, std::hypot(want, rounding), 0.08 * want) << z << " m";
+    EXPECT_LT(rms_t, 2.0 * rounding) << z << " m: the pattern is the same in both frames";
+  }
+}
+
+// The range-grown part of the noise has its own field: on a wall at 2 m with independent
+// frame noise (camera.subpixel) and the slope's part blurred by depth_range_correlation_px,
+// the two frames' difference correlates at lag 1 and 8 as that part's share of the variance
+// times its Gaussian's exp(-L^2 / (4 σ_b^2)); with the key at 0 the slope rides on the
+// independent field, and nothing correlates.
+TEST(D435Renderer, RangeGrownNoiseHasItsOwnField) {
+  for (const double sb : {4.5, 0.0}) {
+    CameraConfig cam;
+    SimConfig sim = test::realisticSim();
+    wallScene(2.0, cam, sim);
+    RenderConfig& r = sim.render;
+    r.hole_probability = 0.0;
+    r.hole_cluster_rate = 0.0;
+    r.disparity_step = 0.0;
+    r.depth_noise_correlation_px = 0.0;
+    r.depth_static_subpixel = 0.0;
+    r.depth_range_correlation_px = sb;
+    D435Renderer renderer(cam, sim);
+    Rng rng(13);
+    RgbdFrame a, b;
+    const std::vector<BallState> none;
+    renderer.render(sceneOf(none), 0.0, 0, rng, a);
+    renderer.render(sceneOf(none), 0.0, 1, rng, b);
+    DepthStatsOptions o;
+    o.bin_edges = {1.9, 2.1};
+    const DepthBinStats s = computeDepthStats({&a.depth, &b.depth}, cam.depth, a.depth_scale, o).bins[0];
+    ASSERT_GT(s.blocks, 100) << sb;
+    const double s0 = r.depth_noise_scale * cam.subpixel;
+    const double grown = r.depth_noise_scale * r.depth_subpixel_slope * (2.0 - r.depth_subpixel_knee);
+    const double share = sb > 0.0 ? grown * grown / (s0 * s0 + grown * grown) : 0.0;
+    const auto rho = [&](double lag) { return sb > 0.0 ? std::exp(-lag * lag / (4.0 * sb * sb)) : 0.0; };
+    EXPECT_NEAR(s.lag1_temporal, share * rho(1.0), 0.03) << sb;
+    EXPECT_NEAR(s.lag8_temporal, share * rho(8.0), 0.03) << sb;
+  }
+}
+
 // An oblique surface is noisier: a wall yawed by 60 degrees adds depth_subpixel_incidence
 // times sec(θ) - 1 at each pixel, θ between its normal and the pixel's ray (the normal found
 // from the true depth), and not beyond depth_incidence_max_deg.
@@ -342,7 +428,8 @@ TEST(D435Renderer, ObliqueSurfacesAreNoisier) {
       sim.render.felt_y_max = 20.0;
       sim.render.hole_probability = 0.0;
       sim.render.hole_cluster_rate = 0.0;
-      sim.render.depth_noise_correlation_px = 0.0;
+      sim.render.depth_noise_correlation_px = 0.0;  // independent pixels: many samples
+      sim.render.depth_range_correlation_px = 0.0;
       sim.render.depth_static_subpixel = 0.0;
       sim.render.depth_subpixel_incidence = 0.05;  // larger than the preset's, so that it shows
       sim.render.depth_incidence_max_deg = max_deg;
@@ -364,9 +451,8 @@ TEST(D435Renderer, ObliqueSurfacesAreNoisier) {
         const Vec3 ray_W = R_WC * Vec3((u - cam.depth.cx) / cam.depth.fx, (v - cam.depth.cy) / cam.depth.fy, 1.0);
         const double sec = ray_W.norm() / std::abs(ray_W.x());
         const double z = 1e-3 * truth.depth.at(u, v);
-        const double sp = cam.subpixel + rc.depth_subpixel_slope * std::max(0.0, z - rc.depth_subpixel_knee) +
-                          rc.depth_subpixel_incidence * std::min(sec - 1.0, cap);
-        return std::sqrt(sp * sp + rc.disparity_step * rc.disparity_step / 12.0 +
+        const double var = frameDisparityVariance(cam, rc, z, rc.depth_subpixel_incidence * std::min(sec - 1.0, cap));
+        return std::sqrt(var + rc.disparity_step * rc.disparity_step / 12.0 +
                          std::pow(1e-3 * fB / (z * z), 2) / 12.0);
       };
       double rms = 0.0, rms_t = 0.0, expected = 0.0, corr = 0.0;
@@ -384,6 +470,7 @@ TEST(D435Renderer, DepthNoiseIsSpatiallyCorrelated) {
     SimConfig sim = test::realisticSim();
     wallScene(1.5, cam, sim);
     sim.render.depth_noise_correlation_px = sb;
+    sim.render.depth_range_correlation_px = 0.0;  // all on the one field (RangeGrownNoiseHasItsOwnField the other)
     D435Renderer r(cam, sim);
     Rng rng(11);
     RgbdFrame a, b;
