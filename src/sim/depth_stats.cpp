@@ -123,7 +123,8 @@ std::vector<int> holeClusterSizes(const DepthImage& d) {
 
 // Depth steps along one line of pixels (metres, 0 = no depth): see EdgeStats.
 struct EdgeCounts {
-  std::int64_t steps = 0, invalid = 0, fore = 0, back = 0, mid = 0;
+  std::int64_t steps = 0;
+  double invalid = 0, fore = 0, back = 0, mid = 0;  // crossing pixels (a run's two middle windows weigh half each)
   std::vector<double> near, far;
 };
 
@@ -165,22 +166,30 @@ void lineEdges(const std::vector<double>& z, const DepthStatsOptions& o, EdgeCou
     }
     int e = b;
     while (e + 1 < n - 1 && cand[static_cast<std::size_t>(e + 1)]) ++e;
-    const int m = (b + e) / 2;
-    const double zn = near[static_cast<std::size_t>(m)], zf = far[static_cast<std::size_t>(m)];
+    // The run's middle boundary; for a run of even length the two middle ones, each at half
+    // weight: taking the lower would shift every window half a pixel against the scan, so
+    // that an edge with its near side first would show more near-side depth than one with
+    // its far side first.
+    const int m0 = (b + e) / 2;
+    const int m1 = (b + e) % 2 == 0 ? m0 : m0 + 1;
+    const double w = m1 == m0 ? 1.0 : 0.5;
     ++c.steps;
-    c.near.push_back(zn);
-    c.far.push_back(zf);
-    for (int p = m - 1; p <= m + 2; ++p) {
-      if (p < 0 || p >= n) continue;
-      const double zp = z[static_cast<std::size_t>(p)];
-      if (zp <= 0.0) {
-        ++c.invalid;
-        continue;
+    c.near.push_back(near[static_cast<std::size_t>(m0)]);
+    c.far.push_back(far[static_cast<std::size_t>(m0)]);
+    for (int m = m0; m <= m1; ++m) {
+      const double zn = near[static_cast<std::size_t>(m)], zf = far[static_cast<std::size_t>(m)];
+      for (int p = m - 1; p <= m + 2; ++p) {
+        if (p < 0 || p >= n) continue;
+        const double zp = z[static_cast<std::size_t>(p)];
+        if (zp <= 0.0) {
+          c.invalid += w;
+          continue;
+        }
+        const double x = (zp - zn) / (zf - zn);
+        if (x < 0.25) c.fore += w;
+        else if (x > 0.75) c.back += w;
+        else c.mid += w;
       }
-      const double x = (zp - zn) / (zf - zn);
-      if (x < 0.25) ++c.fore;
-      else if (x > 0.75) ++c.back;
-      else ++c.mid;
     }
     b = e + 1;
   }
@@ -465,14 +474,14 @@ DepthStats computeDepthStats(const std::vector<const DepthImage*>& frames, const
   out.hole_fraction = area > 0 ? static_cast<double>(holes) / static_cast<double>(area) : nan;
   out.hole_cluster_fraction = holes > 0 ? static_cast<double>(clustered) / static_cast<double>(holes) : nan;
   out.hole_cluster_mean_pixels = clusters > 0.0 ? static_cast<double>(clustered) / clusters : nan;
-  const std::int64_t px = ec.invalid + ec.fore + ec.back + ec.mid;
+  const double px = ec.invalid + ec.fore + ec.back + ec.mid;
   out.edges.steps = ec.steps;
-  out.edges.pixels = px;
-  if (px > 0) {
-    out.edges.invalid = static_cast<double>(ec.invalid) / static_cast<double>(px);
-    out.edges.foreground = static_cast<double>(ec.fore) / static_cast<double>(px);
-    out.edges.background = static_cast<double>(ec.back) / static_cast<double>(px);
-    out.edges.intermediate = static_cast<double>(ec.mid) / static_cast<double>(px);
+  out.edges.pixels = std::llround(px);
+  if (px > 0.0) {
+    out.edges.invalid = ec.invalid / px;
+    out.edges.foreground = ec.fore / px;
+    out.edges.background = ec.back / px;
+    out.edges.intermediate = ec.mid / px;
     out.edges.near_median = median(ec.near);
     out.edges.far_median = median(ec.far);
   }

@@ -923,6 +923,8 @@ struct D435Renderer::Impl {
     // it (and as many on the near side if edge_near_side), may be invalid or flying.
     const double p_inv = cfg.edge_invalid_probability;
     const double p_fly = cfg.edge_flying_probability;
+    const double p_inv_near = cfg.edge_near_invalid_probability >= 0.0 ? cfg.edge_near_invalid_probability : p_inv;
+    const double p_fly_near = std::min(p_fly, 1.0 - p_inv_near);
     if (cfg.edge_width > 0 && (p_inv > 0.0 || p_fly > 0.0)) {
       const float thr = static_cast<float>(cfg.edge_threshold);
       const int ew = cfg.edge_width;
@@ -982,9 +984,13 @@ struct D435Renderer::Impl {
         const std::size_t i = edge_pixels[k];
         bool invalid = (drop[i] & 1u) != 0;
         if (!invalid) {
+          // The near side's pixels (the depth across is farther) by their own probabilities.
+          const bool near_px = edge_other[k] > t[i];
+          const double pi = near_px ? p_inv_near : p_inv;
+          const double pf = near_px ? p_fly_near : p_fly;
           const double x = rng.uniform();
-          invalid = x < p_inv;
-          if (!invalid && x < p_inv + p_fly) t[i] += static_cast<float>(rng.uniform(0.25, 0.75)) * (edge_other[k] - t[i]);
+          invalid = x < pi;
+          if (!invalid && x < pi + pf) t[i] += static_cast<float>(rng.uniform(0.25, 0.75)) * (edge_other[k] - t[i]);
         }
         drop[i] = invalid ? 1 : 0;
       }

@@ -337,14 +337,22 @@ struct RenderConfig {
   int edge_width = 1;
   /// [realistic: 2]
   bool edge_near_side = false;  ///< The band is on the near side too [D; realistic: true]; false: far side only.
-  /// Probability that each of those pixels is 0 [E, 0.5; realistic: 0.65, fitted to the
+  /// Probability that each of those pixels is 0 (on the near side see
+  /// edge_near_invalid_probability) [E, 0.5; realistic: 0.55, fitted with it to the
   /// recording's step pixels, 62 % invalid, D].
   double edge_invalid_probability = 0.5;
   /// Probability that each of those pixels is flying: its depth moved towards the other
   /// side's by a uniform 25-75 % of the step (the recording's crossing pixels with depth are
   /// mostly in the step's middle half) [D: fitted to its 24 % intermediate]. 0 = none
-  /// [realistic: 0.35].
+  /// [realistic: 0.45].
   double edge_flying_probability = 0.0;
+  /// Probability that a band pixel on the near side is 0 (its flying probability then at
+  /// most 1 minus this): a near object's rim fails the stereo match more often than the
+  /// background beside it. The recording's step pixels with depth are background-like more
+  /// often than foreground-like (7.9 % and 5.4 % of them), which a rim invalid at 0.85 and
+  /// a far side at 0.55 give through the same estimator [D: fitted to those]. -1 = as
+  /// edge_invalid_probability [realistic: 0.85].
+  double edge_near_invalid_probability = -1.0;
   /// Seconds: the depth imagers' global-shutter exposure, centred on the frame's t_exposure;
   /// a moving ball is rendered at motion_samples instants across it [D: 6.45 ms in the real
   /// recording's metadata]. A depth pixel shows the ball if the ball covers it for at least
@@ -487,6 +495,8 @@ struct RenderConfig {
             "probability an edge-band pixel is 0");
     v.value("edge_flying_probability", edge_flying_probability, Range{0.0, 1.0},
             "probability an edge-band pixel takes a depth between the two sides");
+    v.value("edge_near_invalid_probability", edge_near_invalid_probability, Range{-1.0, 1.0},
+            "probability a near-side edge-band pixel is 0; -1 = as edge_invalid_probability");
     v.value("depth_exposure", depth_exposure, Range{0.0, 0.1}, "s, depth global-shutter exposure (motion blur)");
     v.value("color_exposure", color_exposure, Range{0.0, 0.1}, "s, colour exposure per row (motion blur)");
     v.value("color_readout", color_readout, Range{0.0, 0.1}, "s, colour rolling shutter, top row to bottom row; 0 = global");

@@ -29,8 +29,9 @@ inline constexpr std::string_view kMeasuredRenderer[] = {
     "sim.render.hole_cluster_rate=36.6",
     "sim.render.edge_width=2",
     "sim.render.edge_near_side=true",
-    "sim.render.edge_invalid_probability=0.65",
-    "sim.render.edge_flying_probability=0.35",
+    "sim.render.edge_invalid_probability=0.55",
+    "sim.render.edge_near_invalid_probability=0.85",
+    "sim.render.edge_flying_probability=0.45",
     "sim.render.color_readout=0.015",
     "sim.render.motion_samples=8",
 };
@@ -84,7 +85,7 @@ inline constexpr std::string_view kMeasuredDetections[] = {
     "sim.camera_model.range_reject=0.045",
     "sim.camera_model.range_bias=0.35",
     // The reach: recall at rest 1.5-3.2 m (bench detection-model, 300 sequences a 0.1-0.2 m bin).
-    "sim.camera_model.min_depth_pixels=38",
+    "sim.camera_model.min_depth_pixels=42",
     "sim.camera_model.min_depth_pixels_width=3",
     // Recall of the 2-6 m/s balls at 2-2.5 m, where blur misses (in pixels) are few: 0.8 ms
     // (refitted to the blur-aware detector, issue 16 item 1).

@@ -27,19 +27,16 @@ struct KnownGap {
 };
 
 const std::vector<KnownGap> kGaps = {
-    {"static_fraction", 1.85, 2.8, 0.4, 1.6,
+    {"static_fraction", 1.85, 2.8, 0.2, 1.6,
      "the painted wall's fixed pattern beyond 1.85 m (30 and 9 blocks): 0.065 and 0.055 px of disparity against "
-     "0.04 px at 1.76 m (462 blocks), which the renderer's one far value (0.045 px) follows"},
+     "0.04 px at 1.76 m (462 blocks), which the renderer's one far value (0.045 px) follows; at 2.36 m the rendered "
+     "share itself moves between 0.29 and 0.53 of the real with the seed and with draws elsewhere (few blocks)"},
     {"lag8_temporal", 0.95, 1.3, 0.5, 1.5,
      "the 72-degree surfaces at 1.08 m: their frame-to-frame error reaches farther (0.47 at 8 px) than the "
      "renderer's, whose incidence term rides on the fine field"},
     {"lag8_temporal", 1.6, 2.8, 0.6, 1.6,
      "the painted wall's error reaches farther at 1.76 m (0.52 at 8 px) than the renderer's 0.38-0.40, and the "
      "rendered figure itself moves by 0.1 from seed to seed at 1.76-2.36 m (seeds 2 and 3: 0.75, 1.46)"},
-    {"edge_foreground_pct", NAN, NAN, 0.5, 3.0,
-     "the renderer's step pixels keep more of the near depth (10 %) and less of the far (3.8 %) than the recording's "
-     "(4.9 %, 8.3 %); their invalid and intermediate shares match"},
-    {"edge_background_pct", NAN, NAN, 0.3, 2.0, "see edge_foreground_pct"},
 };
 
 const KnownGap* gapFor(const DepthStatCheck& c) {

@@ -396,20 +396,28 @@ TEST(D435Renderer, RangeGrownNoiseHasItsOwnField) {
     r.depth_range_correlation_px = sb;
     D435Renderer renderer(cam, sim);
     Rng rng(13);
-    RgbdFrame a, b;
     const std::vector<BallState> none;
-    renderer.render(sceneOf(none), 0.0, 0, rng, a);
-    renderer.render(sceneOf(none), 0.0, 1, rng, b);
     DepthStatsOptions o;
     o.bin_edges = {1.9, 2.1};
-    const DepthBinStats s = computeDepthStats({&a.depth, &b.depth}, cam.depth, a.depth_scale, o).bins[0];
-    ASSERT_GT(s.blocks, 100) << sb;
+    // Four pairs of frames: a 4.5-px field has only ~100 independent samples a frame, and the
+    // two fields' shares of one pair's variance wander by ~0.05.
+    constexpr int kPairs = 4;
+    double lag1 = 0.0, lag8 = 0.0;
+    for (int k = 0; k < kPairs; ++k) {
+      RgbdFrame a, b;
+      renderer.render(sceneOf(none), 0.0, 2 * k, rng, a);
+      renderer.render(sceneOf(none), 0.0, 2 * k + 1, rng, b);
+      const DepthBinStats s = computeDepthStats({&a.depth, &b.depth}, cam.depth, a.depth_scale, o).bins[0];
+      ASSERT_GT(s.blocks, 100) << sb;
+      lag1 += s.lag1_temporal / kPairs;
+      lag8 += s.lag8_temporal / kPairs;
+    }
     const double s0 = r.depth_noise_scale * cam.subpixel;
     const double grown = r.depth_noise_scale * r.depth_subpixel_slope * (2.0 - r.depth_subpixel_knee);
     const double share = sb > 0.0 ? grown * grown / (s0 * s0 + grown * grown) : 0.0;
     const auto rho = [&](double lag) { return sb > 0.0 ? std::exp(-lag * lag / (4.0 * sb * sb)) : 0.0; };
-    EXPECT_NEAR(s.lag1_temporal, share * rho(1.0), 0.03) << sb;
-    EXPECT_NEAR(s.lag8_temporal, share * rho(8.0), 0.03) << sb;
+    EXPECT_NEAR(lag1, share * rho(1.0), 0.04) << sb;
+    EXPECT_NEAR(lag8, share * rho(8.0), 0.04) << sb;
   }
 }
 

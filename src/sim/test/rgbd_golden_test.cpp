@@ -68,14 +68,18 @@ TEST(D435RendererGolden, IdealFramesUnchanged) {
   measured.render.color_time_offset = off.color_time_offset;
   measured.render.color_time_offset_spread = off.color_time_offset_spread;
   measured.render.unpaired_probability = off.unpaired_probability;
-  // The measured depth of session 23, before the range-grown field and the fixed pattern's
-  // fade: with them off and that session's fit, the same bytes.
+  // The measured depth of session 23, before the range-grown field, the fixed pattern's fade
+  // and the near side's own edge probability: with them off and that session's fit, the
+  // same bytes.
   SimConfig s23 = measured;
   s23.render.depth_range_correlation_px = 0.0;
   s23.render.depth_static_fade_start = 0.0;
   s23.render.depth_static_fade_end = 0.0;
   s23.render.depth_noise_correlation_px = 3.2;
   s23.render.depth_subpixel_slope = 0.044;
+  s23.render.edge_invalid_probability = 0.65;
+  s23.render.edge_near_invalid_probability = -1.0;
+  s23.render.edge_flying_probability = 0.35;
   // And before the fixed pattern and the incidence term (session 22).
   SimConfig before = s23;
   before.render.depth_static_subpixel = 0.0;
@@ -89,7 +93,7 @@ TEST(D435RendererGolden, IdealFramesUnchanged) {
               static_cast<unsigned long long>(d), static_cast<unsigned long long>(e));
   EXPECT_EQ(a, 0xf7a4c4355624bbeeull);
   EXPECT_EQ(b, 0xd2b26716d3c05dbcull);
-  EXPECT_EQ(c, 0x1ae9eff22014be43ull);
+  EXPECT_EQ(c, 0xf53276e2da9f6e9bull);
   EXPECT_EQ(d, 0x33dd008f3734ce01ull);
   EXPECT_EQ(e, 0xce14c7f8ec2caf85ull);
 }
