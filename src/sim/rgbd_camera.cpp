@@ -858,8 +858,9 @@ struct D435Renderer::Impl {
       const float inv = 1.0f / safe;             // unconditional: a conditional one would not vectorise
       w[i] = ti < kBig ? inv : 0.0f;
     }
+    // Every interior pixel is written below; the one-pixel border keeps the zeros it was
+    // constructed with (no incidence term there).
     float* __restrict out = depth_sec.data();
-    std::fill(depth_sec.begin(), depth_sec.end(), 0.0f);
     for (int v = 1; v + 1 < H; ++v) {
       const std::size_t row = static_cast<std::size_t>(v) * uW;
       const float y = (static_cast<float>(v) - cy) / fy;
