@@ -385,7 +385,7 @@ sim:
     edge_near_side: false  # the edge band is on the near side too (else the far side only)
     edge_invalid_probability: 0.5  # probability an edge-band pixel is 0
     edge_flying_probability: 0.0  # probability an edge-band pixel takes a depth between the two sides
-    edge_near_invalid_probability: -1.0  # probability a near-side edge-band pixel is 0; -1 = as edge_invalid_probability
+    edge_near_invalid_probability: -1.0  # probability a near-side edge-band pixel is 0; negative = as edge_invalid_probability
     depth_exposure: 0.00645  # s, depth global-shutter exposure (motion blur)
     color_exposure: 0.0166  # s, colour exposure per row (motion blur)
     color_readout: 0.0  # s, colour rolling shutter, top row to bottom row; 0 = global

@@ -219,6 +219,7 @@ struct D435Renderer::Impl {
   std::vector<std::size_t> edge_pixels;  // marked as near a depth edge, in marking order
   std::vector<float> depth_noise;  // standard normal draws, one per depth pixel
   std::vector<float> edge_other;   // per edge_pixels entry: the true depth across the edge
+  std::vector<std::uint8_t> edge_near;  // per edge_pixels entry: 1 if marked as the edge's near side
   // Spatially correlated unit-variance noise, kTile x kTile, periodic: each frame reads a
   // window at a random offset and sign (empty: independent per-pixel noise).
   static constexpr int kTileBits = 10;
@@ -308,9 +309,12 @@ struct D435Renderer::Impl {
     if (cfg.depth_subpixel_incidence > 0.0) inv_depth.resize(n);
     if (cfg.depth_subpixel_incidence > 0.0 && !cfg.depth_noise_in_disparity)
       throw std::invalid_argument("sim.render.depth_subpixel_incidence needs sim.render.depth_noise_in_disparity");
-    if (cfg.depth_static_subpixel > 0.0) {
+    // The pattern exists if it has an amplitude anywhere: near, or beyond a ramp.
+    const bool static_ramp = cfg.depth_static_fade_end > cfg.depth_static_fade_start;
+    if (cfg.depth_static_subpixel > 0.0 || (static_ramp && cfg.depth_static_far_subpixel > 0.0)) {
       if (!cfg.depth_noise_in_disparity)
-        throw std::invalid_argument("sim.render.depth_static_subpixel needs sim.render.depth_noise_in_disparity");
+        throw std::invalid_argument(
+            "sim.render.depth_static_subpixel / depth_static_far_subpixel need sim.render.depth_noise_in_disparity");
       // One camera's pattern: from the run's seed and the camera's name, so that cameras differ.
       std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
       for (const char ch : camera.name) h = (h ^ static_cast<unsigned char>(ch)) * 0x100000001b3ull;
@@ -926,7 +930,7 @@ struct D435Renderer::Impl {
     const double p_fly = cfg.edge_flying_probability;
     const double p_inv_near = cfg.edge_near_invalid_probability >= 0.0 ? cfg.edge_near_invalid_probability : p_inv;
     const double p_fly_near = std::min(p_fly, 1.0 - p_inv_near);
-    if (cfg.edge_width > 0 && (p_inv > 0.0 || p_fly > 0.0)) {
+    if (cfg.edge_width > 0 && (p_inv > 0.0 || p_fly > 0.0 || (cfg.edge_near_side && p_inv_near > 0.0))) {
       const float thr = static_cast<float>(cfg.edge_threshold);
       const int ew = cfg.edge_width;
       const bool near_side = cfg.edge_near_side;
@@ -936,8 +940,9 @@ struct D435Renderer::Impl {
       const std::uint16_t* id = depth_id.data();
       edge_pixels.clear();
       edge_other.clear();
+      edge_near.clear();
       // From (u, v) on, away from the edge along (du, dv); `other` is the depth across it.
-      const auto mark = [&](int u, int v, int du, int dv, float other) {
+      const auto mark = [&](int u, int v, int du, int dv, float other, bool near) {
         for (int k = 0; k < ew; ++k) {
           const int uu = u + k * du;
           const int vv = v + k * dv;
@@ -947,6 +952,7 @@ struct D435Renderer::Impl {
           d = static_cast<std::uint8_t>(d | kEdge);
           edge_pixels.push_back(static_cast<std::size_t>(vv) * uW + static_cast<std::size_t>(uu));
           edge_other.push_back(other);
+          edge_near.push_back(near ? 1 : 0);
         }
       };
       for (int v = 0; v < H; ++v) {
@@ -958,11 +964,11 @@ struct D435Renderer::Impl {
             const float zr = t[i + 1];
             if (id[i + 1] != id[i] && std::isfinite(zr) && std::abs(zr - z) > thr) {
               if (zr > z) {
-                mark(u + 1, v, 1, 0, z);
-                if (near_side) mark(u, v, -1, 0, zr);
+                mark(u + 1, v, 1, 0, z, false);
+                if (near_side) mark(u, v, -1, 0, zr, true);
               } else {
-                mark(u, v, -1, 0, zr);
-                if (near_side) mark(u + 1, v, 1, 0, z);
+                mark(u, v, -1, 0, zr, false);
+                if (near_side) mark(u + 1, v, 1, 0, z, true);
               }
             }
           }
@@ -970,11 +976,11 @@ struct D435Renderer::Impl {
             const float zd = t[i + uW];
             if (id[i + uW] != id[i] && std::isfinite(zd) && std::abs(zd - z) > thr) {
               if (zd > z) {
-                mark(u, v + 1, 0, 1, z);
-                if (near_side) mark(u, v, 0, -1, zd);
+                mark(u, v + 1, 0, 1, z, false);
+                if (near_side) mark(u, v, 0, -1, zd, true);
               } else {
-                mark(u, v, 0, -1, zd);
-                if (near_side) mark(u, v + 1, 0, 1, z);
+                mark(u, v, 0, -1, zd, false);
+                if (near_side) mark(u, v + 1, 0, 1, z, true);
               }
             }
           }
@@ -985,8 +991,9 @@ struct D435Renderer::Impl {
         const std::size_t i = edge_pixels[k];
         bool invalid = (drop[i] & 1u) != 0;
         if (!invalid) {
-          // The near side's pixels (the depth across is farther) by their own probabilities.
-          const bool near_px = edge_other[k] > t[i];
+          // The near side's band (as marked: a pixel beyond the first may sit on a third
+          // surface) by its own probabilities.
+          const bool near_px = edge_near[k] != 0;
           const double pi = near_px ? p_inv_near : p_inv;
           const double pf = near_px ? p_fly_near : p_fly;
           const double x = rng.uniform();

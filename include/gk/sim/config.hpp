@@ -350,8 +350,8 @@ struct RenderConfig {
   /// most 1 minus this): a near object's rim fails the stereo match more often than the
   /// background beside it. The recording's step pixels with depth are background-like more
   /// often than foreground-like (7.9 % and 5.4 % of them), which a rim invalid at 0.85 and
-  /// a far side at 0.55 give through the same estimator [D: fitted to those]. -1 = as
-  /// edge_invalid_probability [realistic: 0.85].
+  /// a far side at 0.55 give through the same estimator [D: fitted to those]. Negative
+  /// (-1) = as edge_invalid_probability [realistic: 0.85].
   double edge_near_invalid_probability = -1.0;
   /// Seconds: the depth imagers' global-shutter exposure, centred on the frame's t_exposure;
   /// a moving ball is rendered at motion_samples instants across it [D: 6.45 ms in the real
@@ -496,7 +496,7 @@ struct RenderConfig {
     v.value("edge_flying_probability", edge_flying_probability, Range{0.0, 1.0},
             "probability an edge-band pixel takes a depth between the two sides");
     v.value("edge_near_invalid_probability", edge_near_invalid_probability, Range{-1.0, 1.0},
-            "probability a near-side edge-band pixel is 0; -1 = as edge_invalid_probability");
+            "probability a near-side edge-band pixel is 0; negative = as edge_invalid_probability");
     v.value("depth_exposure", depth_exposure, Range{0.0, 0.1}, "s, depth global-shutter exposure (motion blur)");
     v.value("color_exposure", color_exposure, Range{0.0, 0.1}, "s, colour exposure per row (motion blur)");
     v.value("color_readout", color_readout, Range{0.0, 0.1}, "s, colour rolling shutter, top row to bottom row; 0 = global");

@@ -349,8 +349,9 @@ TEST(D435Renderer, FixedPatternIsTheSameEveryFrame) {
 // The fixed pattern fades with range as configured: with no frame noise, two frames of a
 // wall differ by nothing, and the disparity error is the pattern alone, of RMS
 // depth_static_subpixel up to fade_start, depth_static_far_subpixel beyond fade_end, and in
-// between on the line (1.6 m: halfway).
+// between on the line (1.6 m: halfway); also when it only appears beyond the ramp (0 near).
 TEST(D435Renderer, FixedPatternFadesWithRange) {
+  for (const double near_px : {0.1, 0.0})
   for (const double z : {1.2, 1.6, 2.2}) {
     CameraConfig cam;
     SimConfig sim = test::realisticSim();
@@ -360,7 +361,7 @@ TEST(D435Renderer, FixedPatternFadesWithRange) {
     r.hole_cluster_rate = 0.0;
     r.disparity_step = 0.0;
     r.depth_noise_scale = 0.0;  // no frame noise: what is left is the fixed pattern
-    r.depth_static_subpixel = 0.1;
+    r.depth_static_subpixel = near_px;
     r.depth_static_fade_start = 1.4;
     r.depth_static_fade_end = 1.8;
     r.depth_static_far_subpixel = 0.04;
@@ -369,10 +370,12 @@ TEST(D435Renderer, FixedPatternFadesWithRange) {
     const EmptyFrames w = emptyFrames(cam, sim, quiet, 7);
     double rms = 0.0, rms_t = 0.0, expected = 0.0, corr = 0.0;
     disparityErrors(cam, w.truth, w.f, w.g, [](int, int) { return 0.0; }, rms, rms_t, expected, corr);
-    const double want = z < 1.4 ? 0.1 : (z > 1.8 ? 0.04 : 0.07);
-    // The 1 mm rounding adds fB / z^2 * 1 mm / sqrt(12) in quadrature (0.0023 px at 1.6 m).
+    const double want = z < 1.4 ? near_px : (z > 1.8 ? 0.04 : 0.5 * (near_px + 0.04));
+    // The 1 mm rounding adds fB / z^2 * 1 mm / sqrt(12) in quadrature (0.0023 px at 1.6 m)
+    // where the pattern moves the depth; without it the frame is the noiseless truth.
     const double rounding = 1e-3 * cam.depth.fx * cam.baseline / (z * z) / std::sqrt(12.0);
-    EXPECT_NEAR(rms, std::hypot(want, rounding), 0.08 * want) << z << " m";
+    EXPECT_NEAR(rms, want > 0.0 ? std::hypot(want, rounding) : 0.0, std::max(0.08 * want, 0.002))
+        << near_px << " px, " << z << " m";
     EXPECT_LT(rms_t, 2.0 * rounding) << z << " m: the pattern is the same in both frames";
   }
 }

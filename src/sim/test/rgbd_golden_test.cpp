@@ -93,7 +93,7 @@ TEST(D435RendererGolden, IdealFramesUnchanged) {
               static_cast<unsigned long long>(d), static_cast<unsigned long long>(e));
   EXPECT_EQ(a, 0xf7a4c4355624bbeeull);
   EXPECT_EQ(b, 0xd2b26716d3c05dbcull);
-  EXPECT_EQ(c, 0xf53276e2da9f6e9bull);
+  EXPECT_EQ(c, 0x48146b41f8992d39ull);
   EXPECT_EQ(d, 0x33dd008f3734ce01ull);
   EXPECT_EQ(e, 0xce14c7f8ec2caf85ull);
 }
