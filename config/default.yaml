@@ -159,6 +159,7 @@ planner:
     decel_noise: 0.01  # m^2/s^5, random walk density of the deceleration
     fallback_sigma: 0.01  # m, detection sigma when it carries no covariance
     gate_chi2: 13.8  # squared Mahalanobis gate of a detection (2 dof)
+    moving_chi2: 9.21  # squared Mahalanobis distance of the velocity from rest (2 dof) from which a ball counts as moving (0: always)
     noise_adapt_rate: 0.1  # rate the per-ball detection noise scale follows the innovations (0: off)
     max_noise_scale: 16.0  # upper bound of the detection noise scale
     min_noise_scale: 0.01  # lower bound of the detection noise scale

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -136,6 +137,17 @@ void BallFilter::predict(double t) {
   }
   combine();
   t_ = t;
+}
+
+double BallFilter::speedChi2() const {
+  const Vec2 v = velocity();
+  const Mat2 P_vv = P_.block<2, 2>(2, 2);
+  if (v.squaredNorm() == 0.0) return 0.0;
+  // A covariance that is not positive definite (it cannot be after the Joseph-form updates,
+  // but a hand-made state can) is read as a velocity known exactly.
+  const Eigen::LDLT<Mat2> ldlt(P_vv);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return std::numeric_limits<double>::infinity();
+  return v.dot(ldlt.solve(v));
 }
 
 double BallFilter::mahalanobis2(const Vec2& z, const Mat2& R) const {

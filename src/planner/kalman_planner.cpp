@@ -127,7 +127,7 @@ Plan KalmanPlanner::decide(const DetectionFrame& frame, double now) {
   });
   threats_.clear();
   for (const FilteredBall& b : tracker_.balls()) {
-    if (!tracker_.confirmed(b)) continue;
+    if (!tracker_.confirmed(b) || !tracker_.moving(b)) continue;
     if (std::find(met_.begin(), met_.end(), b.id) != met_.end()) continue;
     // Two standard deviations off its deceleration: a slow ball that may just reach the
     // line counts, and the paddle is in place for the ball arriving as soon as it may.
@@ -188,7 +188,7 @@ std::vector<TrackSummary> KalmanPlanner::tracks() const {
       s.p = b.filter->position();
       s.v = b.filter->velocity();
       s.decel = b.filter->decel();
-      s.goal_line_y = b.filter->ball().goalLineY();
+      if (tracker_.moving(b)) s.goal_line_y = b.filter->ball().goalLineY();
     }
     out.push_back(s);
   }

@@ -436,7 +436,7 @@ PredictionTrace MatchRunner::tracePrediction(int index) const {
       }
       best = kSameBall;
       for (const FilteredBall& b : kalman.balls()) {
-        if (b.color != color || !kalman.confirmed(b)) continue;
+        if (b.color != color || !kalman.confirmed(b) || !kalman.moving(b)) continue;
         const double d = (b.filter->ball().position(t) - p_true).norm();
         if (d < best) {
           best = d;

@@ -55,6 +55,10 @@ public:
   double rollingDecelVariance() const { return Pm_[0](4, 4); }
   /// Probability of the manoeuvring model (0 with filter.manoeuvre_accel_noise = 0).
   double manoeuvreProbability() const { return models_ == 2 ? mu_[1] : 0.0; }
+  /// Squared Mahalanobis distance of the velocity from rest, v' P_vv^-1 v: how surely the
+  /// ball moves (about 2 for a ball at rest, a chi-square with 2 dof; infinite for a
+  /// velocity known exactly and not zero).
+  double speedChi2() const;
   Vec2 position() const { return x_.head<2>(); }   ///< Metres.
   Vec2 velocity() const { return x_.segment<2>(2); } ///< m/s.
   double decel() const { return x_(4); }           ///< m/s^2.

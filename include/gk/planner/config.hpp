@@ -43,6 +43,14 @@ struct FilterConfig {
   /// Squared Mahalanobis distance (2 dof) within which a detection may update a ball:
   /// 13.8 keeps 99.9 % of true detections.
   double gate_chi2 = 13.8;
+  /// Squared Mahalanobis distance of a ball's velocity from rest (2 dof) from which it counts
+  /// as moving: below it, the velocity may be the detections' noise alone (a ball lying on
+  /// the felt, its centre jittering by a centimetre at 2 m), so the ball threatens nothing
+  /// and has no goal-line crossing. 9.21 is the chi-square's 99 % point: a ball at rest is
+  /// taken for a moving one in one frame of a hundred, and a rolling ball passes it from its
+  /// second detection (two detections 17 ms apart, 5 mm noise: a speed 3 sigma at 0.6 m/s).
+  /// 0 counts every filtered ball as moving.
+  double moving_chi2 = 9.21;
   /// Per ball, the detections' covariance is scaled by a factor learnt from the detections
   /// themselves: each one's distance from the chord of its neighbours (a second difference,
   /// blind to the motion model) moves it by this fraction of (its chi-square / 2 - 1), both
@@ -88,6 +96,8 @@ struct FilterConfig {
     v.value("decel_noise", decel_noise, Range{0.0, 100.0}, "m^2/s^5, random walk density of the deceleration");
     v.value("fallback_sigma", fallback_sigma, Range{1e-5, 1.0}, "m, detection sigma when it carries no covariance");
     v.value("gate_chi2", gate_chi2, Range{0.1, 1000.0}, "squared Mahalanobis gate of a detection (2 dof)");
+    v.value("moving_chi2", moving_chi2, Range{0.0, 1000.0},
+            "squared Mahalanobis distance of the velocity from rest (2 dof) from which a ball counts as moving (0: always)");
     v.value("noise_adapt_rate", noise_adapt_rate, Range{0.0, 1.0},
             "rate the per-ball detection noise scale follows the innovations (0: off)");
     v.value("max_noise_scale", max_noise_scale, Range{1.0, 10000.0}, "upper bound of the detection noise scale");

@@ -55,6 +55,11 @@ public:
 
   const std::vector<FilteredBall>& balls() const { return balls_; }
   bool confirmed(const FilteredBall& b) const { return b.filter.has_value() && b.odds >= tracker_.odds_confirm; }
+  /// Its velocity is told from rest (filter.moving_chi2): only a moving ball has a path to
+  /// the goal line. A ball without a filter (seen once) is not moving.
+  bool moving(const FilteredBall& b) const {
+    return b.filter.has_value() && (filter_.moving_chi2 <= 0.0 || b.filter->speedChi2() >= filter_.moving_chi2);
+  }
   /// The confirmed ball the evidence supports best: the latest seen, then the higher odds,
   /// then the smaller position covariance; not the one with most hits, which after a hit
   /// or a bounce is the stale track. nullptr if none is confirmed.

@@ -37,7 +37,7 @@ struct TrackSummary {
   Vec2 p{0.0, 0.0};          ///< Metres, frame W.
   Vec2 v{0.0, 0.0};          ///< m/s, frame W.
   double decel = 0.0;        ///< m/s^2 (kalman: estimated; seed: 0, it assumes constant speed).
-  std::optional<double> goal_line_y; ///< Metres: where its predicted line crosses x = 0.
+  std::optional<double> goal_line_y; ///< Metres: where its predicted line crosses x = 0 (kalman: unset for a ball not told from rest).
   /// Its place in the arm's schedule: 1 the ball the arm goes for now, 2 the one after,
   /// ...; 0 not planned for (no threat, or not reachable in time after the others).
   int schedule_rank = 0;

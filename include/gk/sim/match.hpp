@@ -73,7 +73,7 @@ struct PredictionTrace {
   struct Sample {
     double t = 0.0;                  ///< Seconds: the frame reached the planner.
     std::optional<double> y_seed;    ///< Metres: the seed tracker's line at x = 0.
-    std::optional<double> y_kalman;  ///< Metres: the filter's path at x = 0.
+    std::optional<double> y_kalman;  ///< Metres: the filter's path at x = 0, from a track told from rest (filter.moving_chi2).
   };
   BallRelease release;
   bool crossed = false;   ///< The ball reached the goal line (x = 0) within the shot.

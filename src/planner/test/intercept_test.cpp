@@ -252,6 +252,39 @@ TEST(KalmanPlanner, BallAtRestIsNoThreat) {
   }
 }
 
+// A ball lying 0.6 m in front of the goal, seen by a camera as noisy as a D435 at 2 m
+// (15 mm, the detections' covariance honest): a filter started from two such detections
+// has a speed of a metre a second, often towards the goal, and is confirmed at once.
+// Told from rest (filter.moving_chi2), it is a threat in at most one frame in two hundred
+// over 200 such balls of half a second each; counted as moving, in far more.
+TEST(KalmanPlanner, NoisyBallAtRestIsNoThreat) {
+  constexpr double kDt = 1.0 / 60.0;
+  constexpr double kSigma = 0.015;
+  const auto threatFrames = [&](double moving_chi2) {
+    PlannerConfig cfg;
+    cfg.filter.moving_chi2 = moving_chi2;
+    int frames = 0;
+    for (int run = 0; run < 200; ++run) {
+      KalmanPlanner planner(cfg, ArmConfig{}, reach());
+      Rng rng(static_cast<std::uint64_t>(run) + 700);
+      for (int k = 0; k < 30; ++k) {
+        const double t = k * kDt;
+        Detection d;
+        d.color = BallColor::Orange;
+        d.p_W = Vec3(0.6 + rng.normal(0.0, kSigma), 0.05 + rng.normal(0.0, kSigma), 0.021);
+        d.cov_W = Mat3::Identity() * kSigma * kSigma;
+        const Plan plan = planner.update(test::frame(t, {d}), t + 0.04);
+        if (!planner.threats().empty() || (plan.target && plan.target->ball_id != 0)) ++frames;
+      }
+    }
+    return frames;
+  };
+  const int told = threatFrames(PlannerConfig{}.filter.moving_chi2);
+  const int always = threatFrames(0.0);
+  EXPECT_LE(told, 30) << "of 6000 frames";
+  EXPECT_GT(always, 100) << "of 6000 frames: without the test the noise is no threat either, so this tests nothing";
+}
+
 // A ball first seen 0.2 s after its release (under the hand, out of view) is still met:
 // the track starts from its first two sightings and the paddle crosses its path in time.
 TEST(KalmanPlanner, LateFirstSightingIsStillMet) {

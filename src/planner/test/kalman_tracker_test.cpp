@@ -46,6 +46,41 @@ TEST(KalmanTracker, FollowsOneBall) {
   EXPECT_NEAR((b.p_first - truth.p0).norm(), 0.0, 5 * kSigma);
 }
 
+// A rolling ball is told from rest (filter.moving_chi2) at once: at 3 m/s from its second
+// detection in every run, at 1 m/s (a speed 3 sigma of the two-point estimate with 4 mm
+// of noise at 60 fps) within its fourth; a ball at rest is taken for moving in at most
+// 1 % of its frames.
+TEST(KalmanTracker, TellsARollingBallFromOneAtRest) {
+  const auto firstMoving = [](double speed, std::uint64_t seed) {
+    KalmanTracker tracker(TrackerConfig{}, FilterConfig{});
+    const RollingBall truth{0.0, Vec2(2.0, 0.3), Vec2(-speed, 0.0), 0.35};
+    Rng rng(seed);
+    for (int k = 0; k < 40; ++k) {
+      tracker.update(frame(k * kDt, {det(BallColor::Blue, truth.position(k * kDt), &rng)}), k * kDt);
+      if (tracker.balls().size() == 1 && tracker.moving(tracker.balls()[0])) return k + 1;
+    }
+    return 1000;
+  };
+  int worst_fast = 0;
+  int worst_slow = 0;
+  for (std::uint64_t run = 0; run < 100; ++run) {
+    worst_fast = std::max(worst_fast, firstMoving(3.0, run + 1));
+    worst_slow = std::max(worst_slow, firstMoving(1.0, run + 1));
+  }
+  EXPECT_EQ(worst_fast, 2);
+  EXPECT_LE(worst_slow, 4);
+  int moving = 0;
+  for (std::uint64_t run = 0; run < 100; ++run) {
+    KalmanTracker tracker(TrackerConfig{}, FilterConfig{});
+    Rng rng(run + 500);
+    for (int k = 0; k < 40; ++k) {
+      tracker.update(frame(k * kDt, {det(BallColor::Blue, Vec2(1.0, 0.1), &rng)}), k * kDt);
+      for (const FilteredBall& b : tracker.balls()) moving += tracker.moving(b) ? 1 : 0;
+    }
+  }
+  EXPECT_LE(moving, 40) << "of 4000 frames";
+}
+
 // The gate (gate_chi2 13.8, 99.9 % of a chi-square with 2 dof) keeps true detections:
 // over 100 balls of 40 frames each, at most 0.25 % of the detections fail it and start a
 // track of their own (the ball's old track then fades out by its odds).
