@@ -141,6 +141,18 @@ std::vector<Intercept> InterceptPlanner::candidates(const Threat& threat, const 
   return out;
 }
 
+double goalMouthProbability(const Vec2& p, const Vec2& v, const Eigen::Matrix4d& P_pv, double half_width) {
+  if (!(v.x() < 0.0) || !(p.x() > 0.0)) return 0.0;
+  const double y = p.y() - p.x() * v.y() / v.x();
+  // d y / d (px, py, vx, vy).
+  const Eigen::Vector4d J(-v.y() / v.x(), 1.0, p.x() * v.y() / (v.x() * v.x()), -p.x() / v.x());
+  const double var = J.dot(P_pv * J);
+  if (!(var > 1e-18)) return std::abs(y) <= half_width ? 1.0 : 0.0;
+  const double s = std::sqrt(2.0 * var);
+  // Phi((w - y) / sigma) - Phi((-w - y) / sigma), each Phi(x) = erfc(-x / sqrt 2) / 2.
+  return std::clamp(0.5 * (std::erfc((-half_width - y) / s) - std::erfc((half_width - y) / s)), 0.0, 1.0);
+}
+
 std::optional<Intercept> InterceptPlanner::pick(const std::vector<Intercept>& c, InterceptRule rule,
                                                 double after) const {
   const Intercept* best = nullptr;
@@ -183,13 +195,13 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
 
   std::optional<Intercept> best_first;
   std::vector<ScheduledBall> best_schedule;
-  int best_count = 0;
+  double best_saves = 0.0;
   std::vector<std::size_t> perm = order;
   std::sort(perm.begin(), perm.end());
   do {
     JointAngles q = q_now;
     double t = t_now;
-    int count = 0;
+    double saves = 0.0;
     std::optional<Intercept> first;
     std::vector<ScheduledBall> sequence;
     for (std::size_t k = 0; k < perm.size(); ++k) {
@@ -197,14 +209,17 @@ std::optional<Intercept> InterceptPlanner::plan(std::span<const Threat> threats,
       const std::optional<Intercept> x =
           pick(k == 0 ? first_candidates[i] : candidates(threats[i], q, t), rule, t);
       if (!x) continue;
-      ++count;
+      // A floor so that a ball met counts, however unlikely it is to score.
+      saves += std::max(threats[i].on_target, 1e-6);
       if (!first) first = x;
       sequence.push_back(ScheduledBall{x->ball_id, x->t_ball, true});
       q = x->q_goal;
       t = x->t_ball + kContactClear;
     }
-    if (count > best_count || (count == best_count && count > 0 && first->t_ball < best_first->t_ball)) {
-      best_count = count;
+    // Saves within 1e-9 are a tie (a sum in another order).
+    if (saves > best_saves + 1e-9 ||
+        (std::abs(saves - best_saves) <= 1e-9 && saves > 0.0 && first->t_ball < best_first->t_ball)) {
+      best_saves = saves;
       best_first = first;
       best_schedule = std::move(sequence);
     }

@@ -41,7 +41,18 @@ struct Threat {
   /// Along-track uncertainty of path at path.t0; all zero (a known ball: the oracle) leaves
   /// the margin at time_margin.
   AlongTrackCovariance along;
+  /// Probability that its path crosses the goal mouth, what meeting it is worth to the
+  /// schedule: 1 for a known ball (the oracle), less for a ball whose predicted crossing is
+  /// uncertain near a post (goalMouthProbability).
+  double on_target = 1.0;
 };
+
+/// Probability that a straight path from p (m) along velocity v (m/s), both frame W and
+/// Gaussian with covariance P_pv (the 4x4 of px py vx vy, SI units), crosses the goal line
+/// x = 0 within |y| <= half_width (m). The crossing y = p_y - p_x v_y / v_x, linearised:
+/// the path's line, not its deceleration, decides where. 0 for a path that does not head
+/// for the line.
+double goalMouthProbability(const Vec2& p, const Vec2& v, const Eigen::Matrix4d& P_pv, double half_width);
 
 /// One way of meeting a ball.
 struct Intercept {
@@ -98,8 +109,8 @@ public:
                                     const JointAngles* w_from = nullptr) const;
 
   /// The intercept to go for now: over the orders of the threats (up to four, soonest
-  /// first), the one that meets the most balls in time, each from where the last left the
-  /// arm; ties to the earlier first contact. With none in time, the least late point of
+  /// first), the one that saves the most, the sum of Threat::on_target over the balls it
+  /// meets in time, each from where the last left the arm; ties to the earlier first contact. With none in time, the least late point of
   /// the first ball to arrive. The ball it went for last time is judged without the time
   /// margin (the arm already on its way is faster than from rest), and keeps its point while
   /// that is still in time and no other is hold_time sooner. `w_now` (rad/s), the joints'

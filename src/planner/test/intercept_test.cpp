@@ -140,6 +140,59 @@ TEST(InterceptPlanner, SchedulesTwoBalls) {
   EXPECT_TRUE(second);
 }
 
+// Two balls the arm cannot both meet: by count it goes for the sooner; when the sooner is
+// heading for a post (a 30 % chance of scoring) and the later for the middle, it goes for
+// the later, the one worth more saves.
+TEST(InterceptPlanner, SchedulesForTheMostSaves) {
+  InterceptPlanner ip(blockConfig(), reach());
+  Threat post = shot(1, 1.0, -0.5, -0.16, 2.0);
+  Threat middle = shot(2, 1.0, 0.5, 0.12, 2.0, 0.05);
+  {
+    const Threat threats[] = {post, middle};
+    const std::optional<Intercept> x = ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall);
+    ASSERT_TRUE(x);
+    ASSERT_EQ(ip.schedule().size(), 1u) << "the arm can meet both: the test needs it not to";
+    EXPECT_EQ(x->ball_id, 1);
+  }
+  ip.reset();
+  post.on_target = 0.3;
+  middle.on_target = 0.95;
+  const Threat threats[] = {post, middle};
+  const std::optional<Intercept> x = ip.plan(threats, ready(), 0.0, InterceptRule::EarliestBall);
+  ASSERT_TRUE(x);
+  EXPECT_EQ(x->ball_id, 2);
+}
+
+// The chance of a path crossing the mouth, against a Monte Carlo of the same Gaussian
+// position and velocity (fixed seed, 20000 draws): within 0.015 for paths heading in, at a
+// post and wide; a path moving away scores 0 and one known exactly 1 or 0.
+TEST(GoalMouthProbability, MatchesMonteCarlo) {
+  Eigen::Matrix4d L = Eigen::Matrix4d::Zero();  // Cholesky factor of the covariance
+  L.diagonal() << 0.01, 0.008, 0.3, 0.25;
+  L(2, 0) = 0.05;
+  L(3, 1) = 0.04;
+  const Eigen::Matrix4d P = L * L.transpose();
+  constexpr double kHalf = 0.175;
+  for (const double aim : {0.0, 0.17, 0.3}) {
+    const Vec2 p(1.0, 0.2);
+    const Vec2 v = (Vec2(0.0, aim) - p).normalized() * 2.5;
+    Rng rng(31);
+    int in = 0;
+    constexpr int kDraws = 20000;
+    for (int k = 0; k < kDraws; ++k) {
+      Eigen::Vector4d n;
+      for (int i = 0; i < 4; ++i) n(i) = rng.normal();
+      const Eigen::Vector4d x = Eigen::Vector4d(p.x(), p.y(), v.x(), v.y()) + L * n;
+      const double y = x(1) - x(0) * x(3) / x(2);
+      in += std::abs(y) <= kHalf ? 1 : 0;
+    }
+    EXPECT_NEAR(goalMouthProbability(p, v, P, kHalf), static_cast<double>(in) / kDraws, 0.015) << "aim " << aim;
+  }
+  EXPECT_EQ(goalMouthProbability(Vec2(1.0, 0.0), Vec2(1.0, 0.0), P, kHalf), 0.0);
+  EXPECT_EQ(goalMouthProbability(Vec2(1.0, 0.0), Vec2(-1.0, 0.0), Eigen::Matrix4d::Zero(), kHalf), 1.0);
+  EXPECT_EQ(goalMouthProbability(Vec2(1.0, 0.0), Vec2(-1.0, 0.3), Eigen::Matrix4d::Zero(), kHalf), 0.0);
+}
+
 // Replanning with a path a little different (a new estimate) holds the point the arm is
 // going to rather than jumping to the new earliest one.
 TEST(InterceptPlanner, HoldsItsPoint) {
