@@ -25,6 +25,7 @@
 #include <span>
 #include <string_view>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 
 namespace gk {
@@ -584,11 +585,12 @@ class Loader {
         failAt(key_node.Mark(), prefix_, "keys must be names, got " + describe(key_node));
       }
       const std::string& key = key_node.Scalar();
-      const auto previous =
-          std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == key; });
-      if (previous != entries_.end()) {
+      // A hash index, not a search of the entries so far: a section of 100 000 keys was
+      // quadratic (32 s to refuse).
+      const auto [previous, fresh] = by_key_.try_emplace(key, entries_.size());
+      if (!fresh) {
         failAt(key_node.Mark(), path(key),
-               "duplicate key (first set at " + where(ctx_.source, previous->key_node.Mark()) + ")");
+               "duplicate key (first set at " + where(ctx_.source, entries_[previous->second].key_node.Mark()) + ")");
       }
       entries_.push_back(Entry{key, key_node, it->second});
     }
@@ -624,8 +626,8 @@ class Loader {
 
   /// The entry for `key`, or null when the YAML leaves it at its current value.
   Entry* take(std::string_view key) {
-    const auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == key; });
-    return it == entries_.end() ? nullptr : &*it;
+    const auto it = by_key_.find(std::string(key));
+    return it == by_key_.end() ? nullptr : &entries_[it->second];
   }
 
   void record(std::string_view key, const Entry& e) { ctx_.locations[path(key)] = where(ctx_.source, e.valueMark()); }
@@ -679,6 +681,7 @@ class Loader {
   const Context& ctx_;
   std::string prefix_;
   std::vector<Entry> entries_;
+  std::unordered_map<std::string, std::size_t> by_key_;  ///< Index into entries_.
 };
 
 /// Loads a whole document (a map of sections, or null for "nothing changed").

@@ -296,6 +296,16 @@ TEST(Config, DuplicateKeyIsRejected) {
                         {"my.yaml:3:3", "planner.outer_radius", "duplicate key", "my.yaml:2:3"}));
 }
 
+// A section of 100 000 keys with the first repeated at the end is refused naming both
+// places, and each key is looked up by hash: the search of the keys before it took 9.6 s
+// here (32 s on the machine; minutes under the sanitizers), the index 0.7 s.
+TEST(Config, DuplicateAmongManyKeysIsRejected) {
+  std::string yaml = "planner:\n";
+  for (int i = 0; i < 100000; ++i) yaml += "  k" + std::to_string(i) + ": 1\n";
+  yaml += "  k0: 2\n";
+  EXPECT_TRUE(failsWith(yaml, {"my.yaml:100002:3", "planner.k0", "duplicate key", "my.yaml:2:3"}));
+}
+
 // Keys are names; a sequence used as a key is rejected.
 TEST(Config, NonScalarKeyIsRejected) {
   EXPECT_TRUE(failsWith("planner:\n  ? [a, b]\n  : 1\n", {"my.yaml:2:5", "planner", "keys must be names"}));
