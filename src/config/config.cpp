@@ -7,6 +7,7 @@
 /// trees and go through the same Loader, so a file and the command line are
 /// checked by one piece of code.
 #include "gk/config/config.hpp"
+#include "gk/arm/servo.hpp"
 #include "gk/sim/presets.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -857,6 +858,22 @@ void checkRelations(const Config& c) {
     checkMinMax(j.min_deg, j.max_deg, name + ".min_deg", name + ".max_deg");
     if (j.direction != 1 && j.direction != -1) {
       violated({name + ".direction"}, "must be +1 or -1, got " + std::to_string(j.direction));
+    }
+    // The servo turns to direction * joint angle + zero_offset_deg, and its position register
+    // holds ticks 0 .. ticks - 1 over its range (MX-28 360 deg, AX-12A 300 deg): limits
+    // beyond either end cannot be commanded (the driver refuses them when it opens the bus).
+    {
+      const ServoModelData& servo = servoModelData(j.model);
+      const double deg_per_tick = radToDeg(servo.radPerTick());
+      const double a = j.direction * j.min_deg + j.zero_offset_deg;
+      const double b = j.direction * j.max_deg + j.zero_offset_deg;
+      const double top = deg_per_tick * (servo.ticks - 1);
+      constexpr double kSlack = 1e-9;  // degrees: as the driver rounds to ticks
+      if (std::min(a, b) < -kSlack || std::max(a, b) > top + kSlack)
+        violated({name + ".zero_offset_deg", name + ".min_deg", name + ".max_deg"},
+                 "put the servo at " + shortest(std::min(a, b)) + " .. " + shortest(std::max(a, b)) +
+                     " deg, beyond the " + std::string(servo.name) + "'s 0 .. " + shortest(std::round(top * 100.0) / 100.0) +
+                     " deg; the zero offset must leave the joint's limits inside the servo's range");
     }
     // The servos share one bus, where an id addresses exactly one servo.
     for (std::size_t k = 0; k < i; ++k) {

@@ -102,6 +102,8 @@ TEST(Config, LoadsEveryKindOfValue) {
       "  elbow:\n"
       "    id: 7\n"
       "    model: ax12a\n"
+      "    zero_offset_deg: 150\n"
+      "    max_deg: 149.7\n"
       "sim:\n"
       "  colors: [blue, green]\n",
       "my.yaml");
@@ -588,7 +590,7 @@ TEST(Config, OverrideSetsArray) {
 
 // Choices are set by name.
 TEST(Config, OverrideSetsChoice) {
-  EXPECT_EQ(loadConfig("", {"arm.elbow.model=ax12a"}).arm.elbow.model, ServoModelId::AX12A);
+  EXPECT_EQ(loadConfig("", {"arm.wrist.model=mx28"}).arm.wrist.model, ServoModelId::MX28);
   EXPECT_EQ(loadConfig("", {"planner.kind=seed"}).planner.kind, PlannerKind::Seed);
 }
 
@@ -758,6 +760,11 @@ TEST(Config, RunTimeRefusalsAreLoadErrors) {
        {"vision.detector.orange.s_min: 200 must not exceed vision.detector.orange.s_max"}},
       {{"vision.detector.blue.v_min=90", "vision.detector.blue.v_max=80"}, {"vision.detector.blue.v_min"}},
       {{"arm.home.shoulder_deg=170"}, {"arm.home.shoulder_deg: 170 deg is outside the joint's limits"}},
+      // Issue 18 item 6: a zero offset that puts the limits beyond the servo's ticks failed
+      // only when the driver opened the bus (exit 1, no key).
+      {{"arm.shoulder.zero_offset_deg=60"}, {"arm.shoulder.zero_offset_deg: put the servo at -50 .. 170 deg", "MX-28"}},
+      {{"arm.wrist.zero_offset_deg=151"}, {"arm.wrist.zero_offset_deg", "1 .. 300.7 deg", "AX-12A's 0 .. 299.71 deg"}},
+      {{"arm.elbow.direction=-1", "arm.elbow.zero_offset_deg=350"}, {"arm.elbow.zero_offset_deg", "200 .. 500 deg"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set.front());
@@ -765,6 +772,9 @@ TEST(Config, RunTimeRefusalsAreLoadErrors) {
   }
   // Hue wraps through red: h_min above h_max is a range, not an empty one.
   EXPECT_NO_THROW(loadConfig("", {"vision.detector.orange.h_min=170", "vision.detector.orange.h_max=10"}));
+  // A reversed joint whose limits still fit, and the AX-12A's last tick, are fine.
+  EXPECT_NO_THROW(loadConfig("", {"arm.elbow.direction=-1"}));
+  EXPECT_NO_THROW(loadConfig("", {"arm.wrist.min_deg=-150", "arm.wrist.max_deg=149.7", "arm.wrist.zero_offset_deg=150"}));
 }
 
 // A range-dependent subpixel needs a camera subpixel to grow from: 0 would make NaN noise.
@@ -862,7 +872,7 @@ TEST(Config, WriteLoadWriteRoundTrips) {
   const Config c = loadConfig(
       "", {"camera.name=side cam", "camera.position=[0.1, -1e-3, 0.30000000000000004]",
            "planner.outer_radius=0.123456789012345", "sim.physics_dt=1e-5", "sim.colors=[blue, orange]",
-           "arm.elbow.model=ax12a", "arm.wrist.direction=-1", "sim.seed=2147483647", "vision.volume.z_min=-0.0",
+           "arm.elbow.model=ax12a", "arm.elbow.zero_offset_deg=150", "arm.elbow.max_deg=149.7", "arm.wrist.direction=-1", "arm.wrist.zero_offset_deg=149.7", "sim.seed=2147483647", "vision.volume.z_min=-0.0",
            "extra_cameras=[{name: side, position: [0.5, 1.0, 0.4]}, {name: \"top #2\", pitch_deg: 90}]"});
   const std::string once = writeConfigYaml(c);
   const std::string twice = writeConfigYaml(loadConfigFromString(once, "written.yaml"));
