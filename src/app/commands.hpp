@@ -98,6 +98,9 @@ struct EvalPredictionOptions {
   std::vector<std::string> track_paths;
   std::vector<double> horizons{0.1, 0.2, 0.3, 0.5}; ///< Seconds ahead.
   std::string json_path;
+  std::string time_unit = "s";    ///< --time-unit: s, ms or us, the unit of the t column.
+  std::string length_unit = "m";  ///< --length-unit: m, cm or mm, the unit of x, y, z and sigma.
+  double max_gap = 0.5;           ///< --max-gap: seconds; rows further apart split the track there.
 };
 
 /// `goalkeeper eval-prediction`: a recorded track through each predictor.

@@ -152,12 +152,22 @@ int main(int argc, char** argv) {
   addConfigOptions(eval_cmd, eval.config);
   eval_cmd
       ->add_option("--track", eval.track_paths,
-                   "CSV with columns t, x, y and optionally z (s, m, world frame); several (repeat or list them) are "
+                   "CSV with columns t, x, y and optionally z (s, m, world frame), or the columns a header names (t, x, y, z, sigma, cov_xx, cov_xy, cov_yy; an unnamed first column is skipped); a row with empty x and y is a frame with no ball; several (repeat or list them) are "
                    "played in order as one session, the filter learning the surface from one to the next, and "
                    "scored together")
       ->required();
   eval_cmd->add_option("--horizons", eval.horizons, "seconds ahead to score (repeatable)")->capture_default_str();
   eval_cmd->add_option("--json", eval.json_path, "also write the results as JSON to this file");
+  eval_cmd->add_option("--time-unit", eval.time_unit, "unit of the t column (a track whose rate says otherwise is refused)")
+      ->check(CLI::IsMember({"s", "ms", "us"}))
+      ->capture_default_str();
+  eval_cmd
+      ->add_option("--length-unit", eval.length_unit,
+                   "unit of x, y, z and sigma (cov_* in its square; a track whose speed says otherwise is refused)")
+      ->check(CLI::IsMember({"m", "cm", "mm"}))
+      ->capture_default_str();
+  eval_cmd->add_option("--max-gap", eval.max_gap, "seconds: rows further apart split the track into parts scored apart")
+      ->capture_default_str();
 
   gk::app::CalibrateOptions cal;
   CLI::App* cal_cmd = app.add_subcommand(

@@ -81,4 +81,56 @@ awk 'BEGIN { for (k = 0; k < 30; k++) printf "%.4f,1.0,0.0\n", k / 60 }' >"$tmp/
 check "nothing scored exits 1" test $? -eq 1
 check "nothing scored is explained" grep -q "no moment where both predictors" "$tmp/err"
 
+# Issue 18 item 9: what eval-prediction read wrongly with exit 0.
+# The same ball in other shapes: the reference result, its 300 ms line.
+"$gk" eval-prediction --track "$tmp/track.csv" >"$tmp/ref" 2>&1
+ref=$(grep " 300 ms" "$tmp/ref")
+# A pandas index column: named in the header (unnamed), skipped; without a header, refused.
+awk -F, 'NR == 1 { print ",t,x,y"; next } { print NR - 2 "," $0 }' "$tmp/track.csv" >"$tmp/index.csv"
+"$gk" eval-prediction --track "$tmp/index.csv" >"$tmp/out" 2>"$tmp/err"
+check "an unnamed index column is skipped" test "$(grep ' 300 ms' "$tmp/out")" = "$ref"
+tail -n +2 "$tmp/index.csv" >"$tmp/index_bare.csv"
+"$gk" eval-prediction --track "$tmp/index_bare.csv" >"$tmp/out" 2>"$tmp/err"
+check "a bare index column exits 2" test $? -eq 2
+check "a bare index column is named" grep -q "counts the rows" "$tmp/err"
+# Columns in another order, by name; an unknown name is refused with the known ones.
+awk -F, 'NR == 1 { print "y,x,time"; next } { print $3 "," $2 "," $1 }' "$tmp/track.csv" >"$tmp/order.csv"
+"$gk" eval-prediction --track "$tmp/order.csv" >"$tmp/out" 2>"$tmp/err"
+check "columns are taken by name" test "$(grep ' 300 ms' "$tmp/out")" = "$ref"
+printf 't,x,y,speed\n0,1,0,2\n0.1,0.9,0,2\n0.2,0.8,0,2\n' >"$tmp/unknown.csv"
+"$gk" eval-prediction --track "$tmp/unknown.csv" >"$tmp/out" 2>"$tmp/err"
+check "an unknown column is refused by name" grep -q "unknown.csv:1: column 'speed' is not one of" "$tmp/err"
+# Milliseconds taken for seconds: refused, and read when stated.
+awk -F, 'NR == 1 { print; next } { printf "%.3f,%s,%s\n", $1 * 1000, $2, $3 }' "$tmp/track.csv" >"$tmp/ms.csv"
+"$gk" eval-prediction --track "$tmp/ms.csv" >"$tmp/out" 2>"$tmp/err"
+check "milliseconds as seconds exit 2" test $? -eq 2
+check "milliseconds as seconds are named" grep -q "is t in milliseconds? Say so with --time-unit ms" "$tmp/err"
+"$gk" eval-prediction --track "$tmp/ms.csv" --time-unit ms >"$tmp/out" 2>"$tmp/err"
+check "--time-unit ms reads them" test $? -eq 0
+awk -F, 'NR == 1 { print; next } { printf "%s,%.3f,%.3f\n", $1, $2 * 1000, $3 * 1000 }' "$tmp/track.csv" >"$tmp/mm.csv"
+"$gk" eval-prediction --track "$tmp/mm.csv" >"$tmp/out" 2>"$tmp/err"
+check "millimetres as metres are named" grep -q "Say so with --length-unit" "$tmp/err"
+"$gk" eval-prediction --track "$tmp/mm.csv" --length-unit mm >"$tmp/out" 2>"$tmp/err"
+check "--length-unit mm reads them" test $? -eq 0
+# A 10 s gap: two parts, each scored as its own track, no line across the gap.
+{ cat "$tmp/track.csv"; awk -F, 'NR > 1 { printf "%.5f,%s,%s\n", $1 + 11, $2, $3 }' "$tmp/track.csv"; } >"$tmp/gap.csv"
+"$gk" eval-prediction --track "$tmp/gap.csv" --json "$tmp/gap.json" >"$tmp/out" 2>"$tmp/err"
+check "a gap splits the track" grep -q "split into 2 parts at gaps over 0.5 s" "$tmp/out"
+check "the parts are in the JSON" grep -q '"parts": 2' "$tmp/gap.json"
+# Frames with no ball (empty x and y) and a covariance per row.
+awk -F, 'NR == 1 { print "t,x,y,sigma"; next } NR % 7 == 0 { print $1 ",,,"; next } { print $0 ",0.002" }' "$tmp/track.csv" >"$tmp/noball.csv"
+"$gk" eval-prediction --track "$tmp/noball.csv" --json "$tmp/noball.json" >"$tmp/out" 2>"$tmp/err"
+check "frames with no ball are read" grep -q "frames with no ball" "$tmp/out"
+check "frames with no ball are counted" grep -q '"no_ball_frames": 8' "$tmp/noball.json"
+printf 't,x,y\n0,1,0\n0.1,,0\n0.2,0.8,0\n' >"$tmp/half.csv"
+"$gk" eval-prediction --track "$tmp/half.csv" >"$tmp/out" 2>"$tmp/err"
+check "a half-empty row is refused" grep -q "half.csv:3: x and y must both be given" "$tmp/err"
+# Each predictor is also scored on every moment it predicts, not only where both do.
+if command -v python3 >/dev/null; then
+  check "own scores are in the JSON" python3 -c '
+import json, sys
+for h in json.load(open(sys.argv[1]))["horizons"]:
+    assert h["seed_own_scored"] >= h["scored"] and h["kalman_own_scored"] >= h["scored"], h' "$tmp/noball.json"
+fi
+
 finish
