@@ -217,6 +217,7 @@ arm:
   height: 0.05  # m, height of links and paddle above the ground
   link_clearance: 0.05  # m, felt to the links' underside
   control_rate: 200.0  # Hz, controller cycle rate
+  bus_watchdog_ms: 100.0  # ms a Protocol 2.0 servo waits for a packet before it stops (bus watchdog, 20 ms steps; 0: off)
   way_tie_tolerance_deg: 5.0  # degrees, Way 1/Way 2 travel difference treated as a tie
 
   # ready pose of the paddle

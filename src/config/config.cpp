@@ -884,6 +884,12 @@ void checkRelations(const Config& c) {
     }
   }
 
+  // The watchdog must outlast a few control cycles, or a healthy loop trips it.
+  if (c.arm.bus_watchdog_ms > 0.0 && c.arm.bus_watchdog_ms * 1e-3 < 3.0 / c.arm.control_rate)
+    violated({"arm.bus_watchdog_ms", "arm.control_rate"},
+             shortest(c.arm.bus_watchdog_ms) + " ms is under three control cycles at " + shortest(c.arm.control_rate) +
+                 " Hz; a loop that misses one would trip it (0 turns it off)");
+
   // The arm parks at home with torque on until it gets there: a home outside a joint's
   // limits is never reached, and the arm would stop short of it and let go.
   const std::pair<const char*, double> home[] = {

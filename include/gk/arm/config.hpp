@@ -167,6 +167,11 @@ struct ArmConfig {
   /// it: only the paddle, which reaches down to the felt, and the base stop balls.
   double link_clearance = 0.05;
   double control_rate = 200.0;    ///< Hz, controller cycles (goal write + position read).
+  /// Milliseconds: the Protocol 2.0 servos' Bus Watchdog (98), armed once torque is on: a
+  /// servo that hears no packet for this long stops where it is, however the host failed
+  /// (the arm's process killed with its supervisor, the machine hung, the adapter pulled).
+  /// In 20 ms steps (rounded up), at most 2540; 0 leaves it off. 1.0 servos have none.
+  double bus_watchdog_ms = 100.0;
   /// Degrees: Way 1 and Way 2 whose total joint travel differs by less than this
   /// count as similar, and the one with both joints turning the same way wins (II.E).
   double way_tie_tolerance_deg = 5.0;
@@ -192,6 +197,8 @@ struct ArmConfig {
     v.value("height", height, Range{0.0, 0.5}, "m, height of links and paddle above the ground");
     v.value("link_clearance", link_clearance, Range{0.0, 0.5}, "m, felt to the links' underside");
     v.value("control_rate", control_rate, Range{1.0, 2000.0}, "Hz, controller cycle rate");
+    v.value("bus_watchdog_ms", bus_watchdog_ms, Range{0.0, 2540.0},
+            "ms a Protocol 2.0 servo waits for a packet before it stops (bus watchdog, 20 ms steps; 0: off)");
     v.value("way_tie_tolerance_deg", way_tie_tolerance_deg, Range{0.0, 180.0},
             "degrees, Way 1/Way 2 travel difference treated as a tie");
     v.section("ready", ready, "ready pose of the paddle");

@@ -765,6 +765,7 @@ TEST(Config, RunTimeRefusalsAreLoadErrors) {
       {{"arm.shoulder.zero_offset_deg=60"}, {"arm.shoulder.zero_offset_deg: put the servo at -50 .. 170 deg", "MX-28"}},
       {{"arm.wrist.zero_offset_deg=151"}, {"arm.wrist.zero_offset_deg", "1 .. 300.7 deg", "AX-12A's 0 .. 299.71 deg"}},
       {{"arm.elbow.direction=-1", "arm.elbow.zero_offset_deg=350"}, {"arm.elbow.zero_offset_deg", "200 .. 500 deg"}},
+      {{"arm.control_rate=50", "arm.bus_watchdog_ms=40"}, {"arm.bus_watchdog_ms: 40 ms is under three control cycles"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set.front());

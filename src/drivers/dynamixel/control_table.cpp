@@ -128,7 +128,8 @@ constexpr ControlItem kMx28V2[] = {
     {"position_p_gain", 84, 2, RW, false, false, 850, 0, 16383, "KpP = value / 128"},
     {"feedforward_2nd_gain", 88, 2, RW, false, false, 0, 0, 16383, "value / 4"},
     {"feedforward_1st_gain", 90, 2, RW, false, false, 0, 0, 16383, "value / 4"},
-    {"bus_watchdog", 98, 1, RW, false, false, 0, 0, 127, "20 ms"},
+    // Signed: the servo sets -1 when it trips (a client may write 0..127 only).
+    {"bus_watchdog", 98, 1, RW, false, true, 0, 0, 127, "20 ms"},
     {"goal_pwm", 100, 2, RW, false, true, 885, -885, 885, "0.113 %"},
     {"goal_velocity", 104, 4, RW, false, true, 0, -1023, 1023, "0.229 rpm"},
     {"profile_acceleration", 108, 4, RW, false, false, 0, 0, 32767, "214.577 rev/min^2, 0 = no limit"},

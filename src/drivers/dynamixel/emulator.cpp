@@ -191,6 +191,22 @@ void EmulatedServo::refresh(double t) {
 
 void EmulatedServo::commandGoal(double t) { motion_.command(t, jointAngleOfTicks(get(item("goal_position")))); }
 
+void EmulatedServo::heard(double t) { heard_ = std::max(heard_, t); }
+
+void EmulatedServo::watch(double t) {
+  const ControlItem* dog = model_->find("bus_watchdog");
+  if (!dog) return;
+  const std::int64_t period = get(*dog);
+  if (period < 1 || get(item("torque_enable")) == 0) return;
+  if (t - heard_ <= static_cast<double>(period) * 0.020) return;
+  // It stops: the goal becomes where it is (Profile Velocity and Acceleration act as 0,
+  // i.e. no profile: the drive holds the position it reached).
+  refresh(t);
+  put(item("goal_position"), presentTicks());
+  commandGoal(t);
+  put(*dog, -1);
+}
+
 std::uint8_t EmulatedServo::unknownInstruction() const { return withHardware(errorByte(protocol(), Bad::Instruction)); }
 
 std::uint8_t EmulatedServo::checksumError() const { return withHardware(errorByte(protocol(), Bad::Checksum)); }
@@ -228,6 +244,14 @@ std::uint8_t EmulatedServo::doWrite(std::uint16_t address, std::span<const std::
     if (touched.empty() || touched.back() != c) touched.push_back(c);
   }
   const bool torque_on = get(item("torque_enable")) != 0;
+  // A tripped Bus Watchdog makes the goal values read-only until it is written 0.
+  if (const ControlItem* dog = model_->find("bus_watchdog"); dog && get(*dog) == -1) {
+    for (const ControlItem* c : touched) {
+      const std::string_view n = c->name;
+      if (n == "goal_position" || n == "goal_velocity" || n == "goal_pwm" || n == "goal_current")
+        return withHardware(errorByte(p, Bad::Range));
+    }
+  }
   for (const ControlItem* c : touched) {
     const bool partial = c->address < address || static_cast<std::size_t>(c->address) + c->size > end;
     if (p == Protocol::V2 && partial) return withHardware(errorByte(p, Bad::Length));
@@ -345,7 +369,10 @@ std::vector<EmulatedServo*> EmulatedBus::listeners(Protocol p) {
 }
 
 void EmulatedBus::step(double t, double dt) {
-  for (EmulatedServo& s : servos_) s.step(t, dt);
+  for (EmulatedServo& s : servos_) {
+    s.watch(t);
+    s.step(t, dt);
+  }
   motion_time_ = t + dt;
 }
 
@@ -381,6 +408,12 @@ std::vector<ReplyChunk> EmulatedBus::receive(std::span<const std::uint8_t> bytes
         if (ev->kind == ParseEvent::Kind::Packet) {
           if (const auto ip = asInstruction(p, ev->frame)) {
             ++stats_.packets;
+            // Every servo of the protocol hears it: its watchdog is checked up to now,
+            // then restarted, before the packet acts.
+            for (EmulatedServo* s : listeners(p)) {
+              s->watch(t);
+              s->heard(t);
+            }
             execute(p, *ip, t, out);
           }
         } else if (ev->kind == ParseEvent::Kind::ChecksumError) {

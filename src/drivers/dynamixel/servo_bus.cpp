@@ -34,7 +34,8 @@ DynamixelServoBus::DynamixelServoBus(Transport& link, const ArmConfig& arm, Dyna
       client1_(link, Protocol::V1, options.client),
       client2_(link, Protocol::V2, options.client),
       joints_{Joint{"shoulder", arm.shoulder, nullptr, 0, 0}, Joint{"elbow", arm.elbow, nullptr, 0, 0},
-              Joint{"wrist", arm.wrist, nullptr, 0, 0}} {
+              Joint{"wrist", arm.wrist, nullptr, 0, 0}},
+      bus_watchdog_(arm.bus_watchdog_ms * 1e-3) {
   for (Joint& j : joints_) {
     j.model = &modelInfo(modelKindFor(j.config.model, options.mx28_protocol));
     if (j.config.direction != 1 && j.config.direction != -1) {
@@ -203,7 +204,25 @@ BusResult DynamixelServoBus::connect() {
   const double delay = options_.return_delay_register * 2e-6;
   client1_.options().return_delay = delay;
   client2_.options().return_delay = delay;
-  return setTorque(true);
+  const BusResult on = setTorque(true);
+  if (!on.ok()) return on;
+  return armWatchdog();
+}
+
+BusResult DynamixelServoBus::armWatchdog() {
+  if (!(bus_watchdog_ > 0.0)) return {};
+  const auto steps = static_cast<std::int64_t>(std::clamp(std::ceil(bus_watchdog_ / 0.020 - 1e-9), 1.0, 127.0));
+  for (int i = 0; i < 3; ++i) {
+    const ModelInfo& m = *joint(i).model;
+    const ControlItem* dog = m.find("bus_watchdog");
+    if (m.protocol != Protocol::V2 || !dog) continue;
+    const auto id = static_cast<std::uint8_t>(joint(i).config.id);
+    Reply r = clientOf(i).writeItem(id, *dog, 0);
+    if (r.ok()) r = clientOf(i).writeItem(id, *dog, steps);
+    if (!r.ok()) return fail(i, r, "arming the bus watchdog");
+  }
+  reads_since_check_ = 0;
+  return {};
 }
 
 BusResult DynamixelServoBus::setTorque(bool on) {
@@ -292,6 +311,24 @@ BusResult DynamixelServoBus::readPositions(JointAngles& q_present) {
       for (std::size_t k = 0; k < g.joints.size(); ++k) take(g.joints[k], replies[k]);
     } else {
       for (int i : g.joints) take(i, c.read(static_cast<std::uint8_t>(joint(i).config.id), item.address, item.size));
+    }
+  }
+  if (first.ok() && bus_watchdog_ > 0.0 && ++reads_since_check_ >= std::max(1, options_.watchdog_check_cycles)) {
+    reads_since_check_ = 0;
+    for (int i = 0; i < 3; ++i) {
+      const ControlItem* dog = joint(i).model->find("bus_watchdog");
+      if (joint(i).model->protocol != Protocol::V2 || !dog) continue;
+      std::int64_t v = 0;
+      const Reply r = clientOf(i).readItem(static_cast<std::uint8_t>(joint(i).config.id), *dog, v);
+      if (!r.ok()) return fail(i, r, "reading bus_watchdog");
+      if (v == -1) {
+        // The servos stopped and ignore goals: the loop was silent longer than the watchdog.
+        const BusResult re = armWatchdog();
+        if (!re.ok()) return re;
+        return {BusStatus::ServoError,
+                who(i) + ": its bus watchdog tripped (no packet for over " + std::to_string(bus_watchdog_) +
+                    " s: the control loop stalled) and stopped it; re-armed"};
+      }
     }
   }
   return first;

@@ -79,6 +79,14 @@ public:
   std::uint8_t unknownInstruction() const;
   /// The error byte for a packet to it that failed its checksum.
   std::uint8_t checksumError() const;
+  /// An instruction packet of its protocol went by at t (seconds, bus clock), to it or not:
+  /// what the 2.0 Bus Watchdog (98) counts as communication.
+  void heard(double t);
+  /// The 2.0 Bus Watchdog (e-manual, MX(2.0) firmware 38 and later): with torque on and
+  /// Bus Watchdog set to 1..127, a servo that has heard no instruction packet for that many
+  /// 20 ms stops where it is, sets Bus Watchdog to -1, and refuses goal writes (Data Range
+  /// Error) until Bus Watchdog is written 0. Checked at t (seconds, bus clock).
+  void watch(double t);
   /// Whether a reply to `instruction` is due under Status Return Level.
   bool replies(std::uint8_t instruction) const;
   /// Encodes a status with the reply faults applied; empty if the reply is lost.
@@ -105,6 +113,7 @@ private:
   ReplyFault reply_fault_ = ReplyFault::NoReply;
   int reply_fault_count_ = 0;
   bool hw_[3] = {false, false, false};
+  double heard_ = 0.0;  ///< Seconds, bus clock: the last instruction packet it heard.
 };
 
 /// A status packet going out: its bytes leave back to back from `start` (seconds, bus clock).

@@ -22,6 +22,10 @@ struct DynamixelBusOptions {
   Protocol mx28_protocol = Protocol::V1;
   /// Return Delay Time written at bring-up, units of 2 us: 0 for the fastest loop.
   int return_delay_register = 0;
+  /// readPositions calls between checks of the 2.0 servos' Bus Watchdog (arm.bus_watchdog_ms:
+  /// a control loop silent for longer trips it, and the servos then ignore goals until it
+  /// is re-armed).
+  int watchdog_check_cycles = 25;
   ClientOptions client;
 };
 
@@ -45,7 +49,12 @@ public:
   std::vector<std::uint8_t> torqueOffPackets() const;
 
   BusResult writeGoals(const JointAngles& q_goal) override;
+  /// Also, every watchdog_check_cycles calls, reads the 2.0 servos' Bus Watchdog: one that
+  /// tripped is re-armed and reported as a ServoError naming the joint.
   BusResult readPositions(JointAngles& q_present) override;
+  /// Arms the 2.0 servos' Bus Watchdog (0 first: that clears an earlier trip). Part of
+  /// connect(); a no-op without 2.0 servos or with bus_watchdog 0.
+  BusResult armWatchdog();
 
   /// The goal tick for joint i (0 shoulder, 1 elbow, 2 wrist) at joint angle q
   /// (radians): the nearest tick not beyond a joint limit, as gk::ServoMotion quantises.
@@ -84,6 +93,8 @@ private:
   std::array<Joint, 3> joints_;
   std::vector<Group> groups_;
   std::vector<std::uint8_t> ids_;   ///< Scratch for one SYNC_WRITE, kept to spare the cycle allocations.
+  int reads_since_check_ = 0;
+  double bus_watchdog_ = 0.0;  ///< Seconds (arm.bus_watchdog_ms); 0: off.
   std::vector<std::uint8_t> data_;
 };
 

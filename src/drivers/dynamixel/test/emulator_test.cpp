@@ -2,6 +2,7 @@
 // path, and the wire timing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -326,6 +327,49 @@ TEST(Emulator, GoalsMoveTheServo) {
   ASSERT_TRUE(b.c1.writeItem(1, m.item("goal_position"), 2000).ok());
   for (int k = 0; k < 200; ++k) b.bus.step(2.0 + k * 1e-3, 1e-3);
   EXPECT_EQ(b.read(b.c1, 1, "present_position"), 1024);
+}
+
+// The 2.0 Bus Watchdog (98, e-manual): armed at 5 (100 ms), a packet every 60 ms keeps the
+// servo going; 150 ms of silence stops it where it is, mid-travel, sets -1 and makes the
+// goal read-only (Data Range Error) until 0 is written; then goals move it again.
+TEST(Emulator, BusWatchdogStopsASilentServo) {
+  Bench b;
+  EmulatedServo& s = b.servo(4);
+  const ModelInfo& m = s.model();
+  ASSERT_TRUE(b.c2.writeItem(4, m.item("torque_enable"), 1).ok());
+  ASSERT_TRUE(b.c2.writeItem(4, m.item("bus_watchdog"), 5).ok());
+  double t = b.link.now();
+  const auto run = [&](double seconds) {  // motion time on the bus clock, no packets
+    for (int i = 0; i < static_cast<int>(std::lround(seconds * 1e3)); ++i) {
+      b.bus.step(t, 1e-3);
+      t += 1e-3;
+    }
+    b.link.setClock(t);
+  };
+  for (int k = 0; k < 10; ++k) {
+    run(0.06);
+    ASSERT_TRUE(b.c2.ping(4).ok());
+    t = b.link.now();
+  }
+  EXPECT_EQ(b.read(b.c2, 4, "bus_watchdog"), 5);
+  t = b.link.now();
+  ASSERT_TRUE(b.c2.writeItem(4, m.item("goal_position"), 3500).ok());  // 127 deg away: 0.4 s
+  t = b.link.now();
+  run(0.15);
+  const std::int64_t stopped = s.value("present_position");
+  EXPECT_GT(stopped, 2100);
+  EXPECT_LT(stopped, 3300) << "it should have stopped mid-travel";
+  run(0.5);
+  EXPECT_NEAR(static_cast<double>(b.read(b.c2, 4, "present_position")), static_cast<double>(stopped), 40.0);
+  EXPECT_EQ(b.read(b.c2, 4, "bus_watchdog"), -1);
+  Reply r = b.c2.writeItem(4, m.item("goal_position"), 3500);
+  EXPECT_TRUE(r.error.has(ServoFault::DataRange)) << r.detail;
+  ASSERT_TRUE(b.c2.writeItem(4, m.item("bus_watchdog"), 0).ok());
+  r = b.c2.writeItem(4, m.item("goal_position"), 3500);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  t = b.link.now();
+  run(1.0);
+  EXPECT_EQ(b.read(b.c2, 4, "present_position"), 3500);
 }
 
 /// A link that has gone away: writes or reads fail.

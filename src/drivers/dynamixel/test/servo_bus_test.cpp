@@ -74,6 +74,57 @@ TEST(DynamixelServoBus, BringUpConfiguresEveryServo) {
   EXPECT_EQ(bus2.servo(2).model().kind, ModelKind::AX12A);
 }
 
+// On 2.0 the driver arms each MX-28's Bus Watchdog at bring-up (arm.bus_watchdog_ms, 100 ms
+// = 5 steps; the 1.0 AX-12A has none). A loop cycling at 200 Hz never trips it; a loop
+// silent for 0.3 s does, the servos stop, and within watchdog_check_cycles cycles the
+// driver reports it naming the joint, re-arms, and goals are followed again.
+TEST(DynamixelServoBus, ArmsTheBusWatchdogAndRecoversFromATrip) {
+  const ArmConfig arm;
+  EmulatedArmBusOptions o;
+  o.mx28_protocol = Protocol::V2;
+  EmulatedArmBus bus(arm, o);
+  EXPECT_EQ(bus.servo(0).value("bus_watchdog"), 5);
+  EXPECT_EQ(bus.servo(1).value("bus_watchdog"), 5);
+  EXPECT_EQ(bus.servo(2).model().find("bus_watchdog"), nullptr);
+  double t = 0.0;
+  JointAngles q;
+  int errors = 0;
+  std::string detail;
+  const auto cycles = [&](int n, const JointAngles& goal) {
+    for (int k = 0; k < n; ++k) {
+      bus.setTime(t);
+      const BusResult r = bus.readPositions(q);
+      if (!r.ok()) {
+        ++errors;
+        detail = r.detail;
+      }
+      EXPECT_TRUE(bus.writeGoals(goal).ok());
+      bus.step(0.005);
+      t += 0.005;
+    }
+  };
+  cycles(100, {0.0, 0.0, 0.0});
+  EXPECT_EQ(errors, 0) << detail;
+  EXPECT_EQ(bus.servo(0).value("bus_watchdog"), 5);
+  // The loop stalls for 0.3 s: the servos hear nothing and stop.
+  for (int k = 0; k < 60; ++k) {
+    bus.setTime(t);
+    bus.step(0.005);
+    t += 0.005;
+  }
+  EXPECT_EQ(bus.servo(0).value("bus_watchdog"), -1);
+  EXPECT_EQ(bus.servo(1).value("bus_watchdog"), -1);
+  cycles(30, {0.5, 0.3, 0.0});
+  EXPECT_EQ(errors, 1);
+  EXPECT_NE(detail.find("shoulder"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("bus watchdog tripped"), std::string::npos) << detail;
+  EXPECT_EQ(bus.servo(0).value("bus_watchdog"), 5);
+  cycles(200, {0.5, 0.3, 0.0});
+  EXPECT_NEAR(bus.truePositions()[0], 0.5, 0.01);
+  EXPECT_NEAR(bus.truePositions()[1], 0.3, 0.01);
+  EXPECT_EQ(errors, 1);
+}
+
 // The last word's bytes (torqueOffPackets) switch torque off on every servo, on 1.0 and on a
 // bus mixing 2.0 MX-28s with the 1.0 AX-12A; sent twice, as the last word sends them, they
 // get through even behind half a packet the dying process left on the line.
