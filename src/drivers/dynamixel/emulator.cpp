@@ -519,11 +519,18 @@ void EmulatedBus::execute(Protocol p, const InstructionPacket& packet, double t,
     case inst::kAction:
       unicast([&](EmulatedServo& s, std::vector<std::uint8_t>&) { return s.doAction(cmd_t); });
       return;
-    case inst::kFactoryReset:
-      unicast([&](EmulatedServo& s, std::vector<std::uint8_t>&) {
-        return s.doFactoryReset(v1 || a.empty() ? std::uint8_t{0xFF} : a[0]);
-      });
+    case inst::kFactoryReset: {
+      const std::uint8_t option = v1 || a.empty() ? std::uint8_t{0xFF} : a[0];
+      // MX(2.0) firmware 42 and later refuse a broadcast reset of everything, ids and baud
+      // included (e-manual, Protocol 2.0 Factory Reset): every servo would come back as id 1.
+      if (!v1 && broadcast && option == 0xFF) {
+        for (EmulatedServo* s : here)
+          if (s->value("firmware_version") < 42) s->doFactoryReset(option);
+        return;
+      }
+      unicast([&](EmulatedServo& s, std::vector<std::uint8_t>&) { return s.doFactoryReset(option); });
       return;
+    }
     case inst::kSyncWrite: {
       if (!broadcast || a.size() < 2 * addr_bytes) return;
       const std::uint16_t address = v1 ? a[0] : addr16(0);
@@ -555,6 +562,31 @@ void EmulatedBus::execute(Protocol p, const InstructionPacket& packet, double t,
     std::vector<Request> reqs;
     for (std::size_t i = 4; i < a.size(); ++i) reqs.push_back({a[i], addr16(0), addr16(2)});
     chain(reqs);
+    return;
+  }
+  if (!v1 && packet.instruction == inst::kBulkWrite) {
+    // Broadcast only, never answered: for each servo its id, address, length and data; a
+    // packet that does not parse to the end is dropped whole, as the firmware does not act
+    // on part of one.
+    if (!broadcast) return;
+    struct Part {
+      std::uint8_t id;
+      std::uint16_t address;
+      std::size_t offset;
+      std::size_t length;
+    };
+    std::vector<Part> parts;
+    for (std::size_t i = 0; i < a.size();) {
+      if (a.size() - i < 5) return;
+      const std::size_t length = addr16(i + 3);
+      if (length == 0 || a.size() - i - 5 < length) return;
+      for (const Part& q : parts)
+        if (q.id == a[i]) return;  // "the same ID cannot be used multiple times"
+      parts.push_back({a[i], addr16(i + 1), i + 5, length});
+      i += 5 + length;
+    }
+    for (const Part& q : parts)
+      if (EmulatedServo* s = byId(q.id)) s->doWrite(q.address, std::span(a).subspan(q.offset, q.length), cmd_t);
     return;
   }
   if (!v1 && packet.instruction == inst::kReboot) {

@@ -372,6 +372,53 @@ TEST(Emulator, BusWatchdogStopsASilentServo) {
   EXPECT_EQ(b.read(b.c2, 4, "present_position"), 3500);
 }
 
+// Protocol 2.0 BULK_WRITE (0x93), the e-manual's own example packet byte for byte: id 1's
+// Max Voltage Limit (32) to 160 and id 2's Temperature Limit (31) to 80. It was ignored.
+// A packet naming an id twice, or cut short, writes nothing.
+TEST(Emulator, BulkWriteAsTheEManualGivesIt) {
+  EmulatedBus bus{1'000'000};
+  InMemoryTransport link{bus};
+  for (const int id : {1, 2}) {
+    EmulatedServo& s = bus.add(ModelKind::MX28V2, static_cast<std::uint8_t>(id));
+    s.setValue("baud_rate", *baudRegisterFor(s.model(), 1'000'000));
+    s.setValue("max_voltage_limit", 120);
+    s.setValue("temperature_limit", 70);
+  }
+  const Bytes golden{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x10, 0x00, 0x93, 0x01, 0x20, 0x00, 0x02,
+                     0x00, 0xA0, 0x00, 0x02, 0x1F, 0x00, 0x01, 0x00, 0x50, 0xB7, 0x68};
+  ASSERT_TRUE(link.write(golden));
+  EXPECT_EQ(bus.stats().checksum_errors, 0U);
+  EXPECT_EQ(bus.servo(1)->value("max_voltage_limit"), 160);
+  EXPECT_EQ(bus.servo(2)->value("temperature_limit"), 80);
+  // The same id twice: nothing is written.
+  bus.servo(1)->setValue("temperature_limit", 70);
+  ASSERT_TRUE(link.write(p2::instruction(kBroadcastId, inst::kBulkWrite,
+                                         Bytes{0x01, 0x1F, 0x00, 0x01, 0x00, 0x41, 0x01, 0x1F, 0x00, 0x01, 0x00, 0x42})));
+  EXPECT_EQ(bus.servo(1)->value("temperature_limit"), 70);
+  // A length beyond the packet: nothing.
+  ASSERT_TRUE(link.write(p2::instruction(kBroadcastId, inst::kBulkWrite, Bytes{0x01, 0x1F, 0x00, 0x04, 0x00, 0x41})));
+  EXPECT_EQ(bus.servo(1)->value("temperature_limit"), 70);
+}
+
+// A broadcast FACTORY_RESET of everything (option 0xFF) is refused by MX(2.0) firmware 42
+// and later (the emulated servos run 45): ids and baud stay. To one servo it is carried out,
+// and firmware 41 still takes the broadcast.
+TEST(Emulator, BroadcastFactoryResetOfEverythingIsRefused) {
+  Bench b;
+  b.servo(4).setValue("return_delay_time", 0);
+  ASSERT_TRUE(b.link.write(p2::instruction(kBroadcastId, inst::kFactoryReset, Bytes{0xFF})));
+  ASSERT_NE(b.bus.servo(4), nullptr) << "id 4 was reset to 1";
+  EXPECT_EQ(b.servo(4).value("return_delay_time"), 0);
+  const auto st = exchange(b, Protocol::V2, p2::instruction(4, inst::kFactoryReset, Bytes{0x02}));
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->error.ok()) << st->error.describe();
+  EXPECT_EQ(b.servo(4).value("return_delay_time"), 250);
+  b.servo(4).setValue("firmware_version", 41);
+  ASSERT_TRUE(b.link.write(p2::instruction(kBroadcastId, inst::kFactoryReset, Bytes{0xFF})));
+  EXPECT_EQ(b.bus.servo(4), nullptr);
+  EXPECT_NE(b.bus.servo(1), nullptr);  // the 1.0 servos did not hear it
+}
+
 /// A link that has gone away: writes or reads fail.
 class BrokenLink final : public Transport {
 public:
