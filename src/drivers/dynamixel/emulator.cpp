@@ -148,8 +148,17 @@ std::uint8_t EmulatedServo::withHardware(std::uint8_t instruction_error) const {
 }
 
 void EmulatedServo::applyShutdown() {
-  // A fault the Shutdown register selects cuts the torque (e-manual, Shutdown).
-  if (hardwareBits() & static_cast<std::uint8_t>(get(item("shutdown")))) put(item("torque_enable"), 0);
+  // A fault the Shutdown register selects cuts the torque (e-manual, Alarm Shutdown /
+  // Shutdown): 1.0 sets Torque Limit (34) to 0, and writing it non-zero again brings the
+  // torque back; 2.0 clears Torque Enable (64).
+  if (!(hardwareBits() & static_cast<std::uint8_t>(get(item("shutdown"))))) return;
+  if (protocol() == Protocol::V1) put(item("torque_limit"), 0);
+  else put(item("torque_enable"), 0);
+}
+
+bool EmulatedServo::driving() const {
+  if (get(item("torque_enable")) == 0) return false;
+  return protocol() != Protocol::V1 || get(item("torque_limit")) > 0;
 }
 
 void EmulatedServo::reset(double q) {
@@ -256,7 +265,10 @@ std::uint8_t EmulatedServo::doWrite(std::uint16_t address, std::span<const std::
     const bool partial = c->address < address || static_cast<std::size_t>(c->address) + c->size > end;
     if (p == Protocol::V2 && partial) return withHardware(errorByte(p, Bad::Length));
     if (c->eeprom && p == Protocol::V2 && torque_on) return withHardware(errorByte(p, Bad::Access));
-    if (c->eeprom && p == Protocol::V1 && get(item("lock")) != 0) return withHardware(errorByte(p, Bad::Range));
+    // 1.0 Lock (47): once set, only 24..35 (torque, LED, compliance or gains, goal, speed,
+    // torque limit) can be written, Lock itself included, until the power is cycled.
+    if (p == Protocol::V1 && get(item("lock")) != 0 && (c->address < 24 || c->address + c->size > 36))
+      return withHardware(errorByte(p, Bad::Range));
   }
 
   // Check the values as they would be, then commit all or nothing.
@@ -278,6 +290,9 @@ std::uint8_t EmulatedServo::doWrite(std::uint16_t address, std::span<const std::
   mem_ = std::move(next);
 
   const ControlItem& torque = item("torque_enable");
+  const ControlItem* limit = model_->find("torque_limit");
+  const bool limit_written = p == Protocol::V1 && limit && std::find(touched.begin(), touched.end(), limit) != touched.end();
+  if (limit_written) applyShutdown();  // the torque comes back only once the fault has cleared
   if (std::find(touched.begin(), touched.end(), &torque) != touched.end()) {
     applyShutdown();  // a shut-down servo stays off until the fault clears
     if (!torque_on && get(torque) != 0) {
@@ -287,7 +302,7 @@ std::uint8_t EmulatedServo::doWrite(std::uint16_t address, std::span<const std::
       goal_written = false;
     }
   }
-  if (goal_written && get(torque) != 0) commandGoal(t);
+  if (goal_written && driving()) commandGoal(t);
   return withHardware(0);
 }
 
@@ -465,7 +480,11 @@ void EmulatedBus::execute(Protocol p, const InstructionPacket& packet, double t,
   // stays silent stalls the ones after it, as the MX bulk read and 2.0 sync read do.
   const auto chain = [&](const std::vector<Request>& reqs) {
     double after = t;
+    std::vector<std::uint8_t> answered;
     for (const Request& q : reqs) {
+      // An id listed twice answers its first entry only.
+      if (std::find(answered.begin(), answered.end(), q.id) != answered.end()) continue;
+      answered.push_back(q.id);
       EmulatedServo* s = byId(q.id);
       if (!s || !s->replies(packet.instruction)) return;
       if (v1 && !s->model().has_bulk_read) return;

@@ -102,6 +102,8 @@ private:
   std::uint8_t hardwareBits() const;  ///< 2.0 Hardware Error Status bits of the active faults.
   std::uint8_t withHardware(std::uint8_t instruction_error) const;
   void applyShutdown();
+  /// Torque on and, on 1.0, a Torque Limit above 0: goals are followed.
+  bool driving() const;
   void commandGoal(double t);
   std::int64_t presentTicks() const;
 

@@ -217,10 +217,19 @@ TEST(Emulator, HardwareFaultsReportAndShutDown) {
   EXPECT_EQ(r.code, Errc::ServoError);
   EXPECT_TRUE(r.error.has(ServoFault::Overload));
   EXPECT_TRUE(r.error.hardware());
-  std::int64_t torque = -1;
-  b.c1.readItem(1, b.servo(1).model().item("torque_enable"), torque);
-  EXPECT_EQ(torque, 0);
+  // 1.0 shuts down through Torque Limit (34), not Torque Enable: goals are then stored, not
+  // followed; once the fault clears, writing Torque Limit again brings the torque back.
+  EXPECT_EQ(b.servo(1).value("torque_enable"), 1);
+  EXPECT_EQ(b.servo(1).value("torque_limit"), 0);
   b.servo(1).clearFaults();
+  const ModelInfo& m1 = b.servo(1).model();
+  ASSERT_TRUE(b.c1.writeItem(1, m1.item("goal_position"), 1024).ok());
+  for (int k = 0; k < 500; ++k) b.bus.step(b.link.now() + k * 1e-3, 1e-3);
+  EXPECT_EQ(b.servo(1).value("present_position"), 2048);
+  ASSERT_TRUE(b.c1.writeItem(1, m1.item("torque_limit"), 1023).ok());
+  ASSERT_TRUE(b.c1.writeItem(1, m1.item("goal_position"), 1024).ok());
+  for (int k = 0; k < 1000; ++k) b.bus.step(b.link.now() + k * 1e-3, 1e-3);
+  EXPECT_EQ(b.read(b.c1, 1, "present_position"), 1024);
   b.servo(3).setHardwareFault(HardwareFault::Overheating);
   std::int64_t temp = 0;
   r = b.c1.readItem(3, b.servo(3).model().item("present_temperature"), temp);
@@ -417,6 +426,27 @@ TEST(Emulator, BroadcastFactoryResetOfEverythingIsRefused) {
   ASSERT_TRUE(b.link.write(p2::instruction(kBroadcastId, inst::kFactoryReset, Bytes{0xFF})));
   EXPECT_EQ(b.bus.servo(4), nullptr);
   EXPECT_NE(b.bus.servo(1), nullptr);  // the 1.0 servos did not hear it
+}
+
+// 1.0 Lock (47): once set, only 24..35 may be written (Lock itself included) until the
+// power is cycled; a BULK_READ listing an id twice answers its first entry only.
+TEST(Emulator, LockHoldsAndBulkReadAnswersAnIdOnce) {
+  Bench b;
+  const ModelInfo& m = b.servo(1).model();
+  ASSERT_TRUE(b.c1.writeItem(1, m.item("lock"), 1).ok());
+  EXPECT_TRUE(b.c1.writeItem(1, m.item("lock"), 0).error.has(ServoFault::Range));
+  EXPECT_EQ(b.servo(1).value("lock"), 1);
+  EXPECT_TRUE(b.c1.writeItem(1, m.item("punch"), 40).error.has(ServoFault::Range));
+  EXPECT_TRUE(b.c1.writeItem(1, m.item("return_delay_time"), 0).error.has(ServoFault::Range));
+  EXPECT_TRUE(b.c1.writeItem(1, m.item("led"), 1).ok());
+  EXPECT_TRUE(b.c1.writeItem(1, m.item("torque_limit"), 512).ok());
+  const ControlItem& pos = m.item("present_position");
+  const std::vector<ReadRequest> reqs{{1, pos.address, pos.size}, {2, pos.address, pos.size}, {1, pos.address, pos.size}};
+  const std::vector<Reply> replies = b.c1.bulkRead(reqs);
+  ASSERT_EQ(replies.size(), 3U);
+  EXPECT_TRUE(replies[0].ok()) << replies[0].detail;
+  EXPECT_TRUE(replies[1].ok()) << replies[1].detail;
+  EXPECT_EQ(replies[2].code, Errc::NoReply);
 }
 
 /// A link that has gone away: writes or reads fail.
