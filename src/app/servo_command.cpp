@@ -67,10 +67,15 @@ std::string modelText(const Found& f) {
 }
 
 /// Pings id on each protocol in turn and reads its model number.
-std::optional<Found> identify(dxl::Transport& port, const ServoOptions& o, std::uint8_t id) {
+/// `why`, if given, gets what the tries that found nothing got back: no reply at all, or a
+/// reply that was garbled (a checksum error, a short packet), which is a wiring or noise
+/// problem rather than a wrong id or baud.
+std::optional<Found> identify(dxl::Transport& port, const ServoOptions& o, std::uint8_t id, std::string* why = nullptr) {
   for (Protocol p : protocols(o.protocol)) {
     Client c(port, p, clientOptions(o));
     const Reply ping = c.ping(id);
+    if (why && !ping.ok() && ping.code != dxl::Errc::NoReply)
+      *why += fmt::format("; protocol {} got {}: {}", dxl::protocolName(p), dxl::errcName(ping.code), ping.detail);
     if (!ping.answered()) continue;
     std::uint16_t number = 0;
     if (p == Protocol::V2) {
@@ -126,10 +131,11 @@ std::optional<Found> target(dxl::Transport& port, const ServoOptions& o) {
     spdlog::error("--id {} is not a servo id (0 .. 252)", o.id);
     return std::nullopt;
   }
-  const std::optional<Found> f = identify(port, o, static_cast<std::uint8_t>(o.id));
+  std::string why;
+  const std::optional<Found> f = identify(port, o, static_cast<std::uint8_t>(o.id), &why);
   if (!f) {
-    spdlog::error("no servo answers at id {} on {} at {} bps; try `goalkeeper servo scan --port {} --baud B`", o.id,
-                  o.port, o.baud, o.port);
+    spdlog::error("no servo answers at id {} on {} at {} bps{}; try `goalkeeper servo scan --port {} --baud B`", o.id,
+                  o.port, o.baud, why, o.port);
   } else if (!f->model) {
     spdlog::error("id {} is model number {} (protocol {}), which this tool has no control table for", o.id,
                   f->model_number, dxl::protocolName(f->protocol));
@@ -525,10 +531,12 @@ int emulate(const ServoOptions& o) {
       const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), when);
       when_ok = ec == std::errc() && end == t.data() + t.size() && when >= 0.0;
     }
-    const bool known = kind == "overload" || kind == "overheating" || kind == "voltage" || kind == "noreply";
+    // Every fault the emulator models (dxl::HardwareFault, dxl::ReplyFault).
+    const bool known = kind == "overload" || kind == "overheating" || kind == "voltage" || kind == "noreply" ||
+                       kind == "badchecksum" || kind == "dropbyte";
     if (id < 0 || id > 252 || !bus.servo(static_cast<std::uint8_t>(id)) || !known || !when_ok) {
       spdlog::error("--fault: '{}' is not ID:KIND[@SECONDS] with an emulated id and KIND overload, overheating, "
-                    "voltage or noreply",
+                    "voltage, noreply, badchecksum or dropbyte",
                     f);
       return kExitUsage;
     }
@@ -564,6 +572,8 @@ int emulate(const ServoOptions& o) {
         dxl::EmulatedServo* servo = b.servo(f.id);
         if (!servo) return;  // its id was rewritten since
         if (f.kind == "noreply") servo->injectReplyFault(dxl::ReplyFault::NoReply, -1);
+        if (f.kind == "badchecksum") servo->injectReplyFault(dxl::ReplyFault::BadChecksum, -1);
+        if (f.kind == "dropbyte") servo->injectReplyFault(dxl::ReplyFault::DropByte, -1);
         if (f.kind == "overload") servo->setHardwareFault(dxl::HardwareFault::Overload);
         if (f.kind == "overheating") servo->setHardwareFault(dxl::HardwareFault::Overheating);
         if (f.kind == "voltage") servo->setHardwareFault(dxl::HardwareFault::InputVoltage);
@@ -632,7 +642,8 @@ CLI::App* addServoCommand(CLI::App& app, ServoOptions& o) {
   emu_cmd->add_option("--seconds", o.seconds, "stop after this long (default: at Ctrl-C)");
   emu_cmd->add_option("--fault", o.faults,
                       "ID:KIND[@S]: from S seconds (default 0) id ID has KIND: overload, overheating, voltage "
-                      "(hardware errors in its status), or noreply (its replies are lost); repeatable")
+                      "(hardware errors in its status), noreply (its replies are lost), badchecksum (its replies' "
+                      "checksum is wrong) or dropbyte (a byte of each reply is lost); repeatable")
       ->take_all()
       ->allow_extra_args(false);
 

@@ -161,6 +161,21 @@ check "the keep-out is explained" grep -q "arm.home .* is in a keep-out zone: el
 check "an unknown key exits 2" test $? -eq 2
 "$gk" servo emulate "${arm[@]}" --fault 7:overload --seconds 1 >"$tmp/out" 2>"$tmp/err"
 check "a fault on a missing id exits 2" test $? -eq 2
+# Every reply fault of the emulator is chosen from the command line (issue 18 item 17), and
+# a client reading through it is told which.
+for fault in "badchecksum:corrupt reply" "dropbyte:corrupt reply"; do
+  kind=${fault%%:*}
+  said=${fault#*:}
+  "$gk" servo emulate --models mx28:1 --fault "1:$kind" --seconds 5 >"$tmp/emu_f.out" 2>"$tmp/emu_f.err" &
+  femu=$!
+  for _ in $(seq 50); do [ -s "$tmp/emu_f.out" ] && break; sleep 0.1; done
+  fpty=$(head -1 "$tmp/emu_f.out")
+  "$gk" servo read --port "$fpty" --id 1 --protocol 1 present_position >"$tmp/out" 2>"$tmp/err"
+  check "--fault 1:$kind: a read through it fails" test $? -ne 0
+  check "--fault 1:$kind: the failure says why" grep -qi "$said" "$tmp/err"
+  kill "$femu" 2>/dev/null
+  wait "$femu" 2>/dev/null
+done
 
 echo "servo_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
