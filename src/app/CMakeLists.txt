@@ -1,4 +1,4 @@
-add_executable(goalkeeper main.cpp command_io.cpp sim_command.cpp bench_vision.cpp bench_camera_model.cpp bench_detection_model.cpp bench_planner.cpp eval_prediction.cpp
+add_executable(goalkeeper main.cpp command_io.cpp sim_command.cpp bench_vision.cpp bench_camera_model.cpp bench_detection_model.cpp bench_planner.cpp bench_servo.cpp eval_prediction.cpp
                servo_command.cpp calibrate_command.cpp planner_command.cpp process_io.cpp lcm_commands.cpp)
 target_include_directories(goalkeeper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(goalkeeper PRIVATE gk::sim gk::config gk::dynamixel gk::processes CLI11::CLI11 spdlog::spdlog

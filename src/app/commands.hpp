@@ -64,6 +64,17 @@ struct BenchCameraModelOptions {
 /// `goalkeeper bench camera-model`: the rendered D435's depth statistics against a recording's.
 int runBenchCameraModel(const BenchCameraModelOptions& options);
 
+struct BenchServoOptions {
+  ConfigOptions config;
+  int cycles = 2000;  ///< Control cycles to time.
+  int protocol = 1;   ///< The MX-28s' firmware protocol, 1 or 2.
+  int baud = 1'000'000;
+  int timeout_ms = 5;  ///< Added to every reply timeout, as `goalkeeper arm --timeout-ms`.
+};
+
+/// `goalkeeper bench servo`: the control cycle through the driver and the pty emulator, timed by the client.
+int runBenchServo(const BenchServoOptions& options);
+
 struct BenchDetectionModelOptions {
   ConfigOptions config;
   int sequences = 20;              ///< Sequences per (range, speed) cell.

@@ -115,6 +115,20 @@ int main(int argc, char** argv) {
   bench_camera_cmd->add_option("--seed", bench_camera.seed, "random seed (default: the configuration's sim.seed)");
   bench_camera_cmd->add_option("--json", bench_camera.json_path, "also write the results as JSON to this file");
 
+  gk::app::BenchServoOptions bench_servo;
+  CLI::App* bench_servo_cmd = bench_cmd->add_subcommand(
+      "servo", "the arm's control cycle through the driver, a serial port and the emulated servos on a pty, timed on "
+               "the client's side against the wire time");
+  addConfigOptions(bench_servo_cmd, bench_servo.config);
+  bench_servo_cmd->add_option("--cycles", bench_servo.cycles, "control cycles to time")->capture_default_str();
+  bench_servo_cmd->add_option("--protocol", bench_servo.protocol, "the MX-28s' firmware protocol")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
+  bench_servo_cmd->add_option("--timeout-ms", bench_servo.timeout_ms, "ms added to every reply timeout beyond the byte times")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  bench_servo_cmd->add_option("--baud", bench_servo.baud, "bits/s")->check(CLI::IsMember({57600, 115200, 1000000}))->capture_default_str();
+
   gk::app::BenchDetectionModelOptions bench_detmodel;
   CLI::App* bench_detmodel_cmd = bench_cmd->add_subcommand(
       "detection-model",
@@ -270,6 +284,7 @@ int main(int argc, char** argv) {
     if (bench_vision_cmd->parsed()) return gk::app::runBenchVision(bench_vision);
     if (bench_camera_cmd->parsed()) return gk::app::runBenchCameraModel(bench_camera);
     if (bench_detmodel_cmd->parsed()) return gk::app::runBenchDetectionModel(bench_detmodel);
+    if (bench_servo_cmd->parsed()) return gk::app::runBenchServo(bench_servo);
     if (bench_planner_cmd->parsed()) return gk::app::runBenchPlanner(bench_planner);
     if (eval_cmd->parsed()) return gk::app::runEvalPrediction(eval);
     if (planner_cmd->parsed()) return gk::app::runPlannerProcess(planner_proc);

@@ -177,5 +177,13 @@ for fault in "badchecksum:corrupt reply" "dropbyte:corrupt reply"; do
   wait "$femu" 2>/dev/null
 done
 
+# The client-side control cycle against the wire time (issue 18 item 16): it runs and says both.
+"$gk" bench servo --cycles 50 --protocol 2 >"$tmp/bs.out" 2>"$tmp/bs.err"
+check "bench servo exits 0" test $? -eq 0
+check "bench servo gives the wire time" grep -q "wire time of one cycle" "$tmp/bs.out"
+check "bench servo gives the client-side cycle" grep -q "client-side cycle, ms: median" "$tmp/bs.out"
+"$gk" bench servo --cycles 5 >/dev/null 2>"$tmp/bs.err"
+check "bench servo refuses too few cycles" grep -q "fewer than 10" "$tmp/bs.err"
+
 echo "servo_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -50,13 +50,21 @@ void PtyEmulator::run() {
   std::deque<ReplyChunk> out;
   std::vector<std::uint8_t> buf(4096);
 
+  // A reply leaves when its last byte would have crossed the wire (its start, after the
+  // Return Delay Time, plus its bytes at the line's byte time): a client never sees it
+  // sooner than a real bus would deliver it. Timed to the microsecond (ppoll).
+  const auto due = [this](const ReplyChunk& c) {
+    return c.start + static_cast<double>(c.bytes.size()) * bus_.byteTime();
+  };
   while (!stop_) {
     // Sleep until bytes come, the next reply is due, or 5 ms pass (to keep the
     // servos moving and to notice stop()).
     double wait = 5e-3;
-    if (!out.empty()) wait = std::clamp(out.front().start - now(), 0.0, wait);
+    if (!out.empty()) wait = std::clamp(due(out.front()) - now(), 0.0, wait);
     pollfd p{master_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(std::ceil(wait * 1e3)));
+    const auto ns = static_cast<long>(wait * 1e9);
+    const timespec ts{0, ns};
+    const int r = ::ppoll(&p, 1, &ts, nullptr);
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = now();
     if (!external_motion_) bus_.advanceTo(t);
@@ -65,12 +73,15 @@ void PtyEmulator::run() {
       if (n > 0) {
         // The client sets the line speed on its side of the pty; the master reads it.
         if (const std::optional<int> baud = detail::ttyBaud(master_); baud && *baud > 0) bus_.setBaud(*baud);
-        for (ReplyChunk& c : bus_.receive(std::span(buf.data(), static_cast<std::size_t>(n)), t)) {
+        // The client's bytes reach the pty at once; on a wire the last of them would finish
+        // arriving their byte times later, and the servos act on it only then.
+        const double t_end = t + static_cast<double>(n) * bus_.byteTime();
+        for (ReplyChunk& c : bus_.receive(std::span(buf.data(), static_cast<std::size_t>(n)), t_end)) {
           out.push_back(std::move(c));
         }
       }
     }
-    while (!out.empty() && out.front().start <= now()) {
+    while (!out.empty() && due(out.front()) <= now()) {
       // A full buffer (nobody reading) drops the reply, as a bus with no master would.
       const ssize_t w = ::write(master_, out.front().bytes.data(), out.front().bytes.size());
       (void)w;
