@@ -16,12 +16,14 @@
 namespace gk {
 namespace {
 
+/// Decisions are the same when they command the same: no target, or the same paddle pose
+/// (1 um, 1 urad). Not the ball ids: one frame more or less in a log shifts every track id
+/// after it while the arm does exactly the same.
 bool samePlan(const ReplayDecision& d, const Plan& logged) {
   if (d.has_target != logged.target.has_value()) return false;
   if (!d.has_target) return true;
   const PlanTarget& t = *logged.target;
-  return t.ball_id == d.ball_id && (t.paddle.p - d.paddle.p).norm() < 1e-6 &&
-         std::abs(t.paddle.theta - d.paddle.theta) < 1e-6;
+  return (t.paddle.p - d.paddle.p).norm() < 1e-6 && std::abs(t.paddle.theta - d.paddle.theta) < 1e-6;
 }
 
 

@@ -44,7 +44,7 @@ struct ReplayReport {
   /// (which names the frame by its publish time), or without any in the log, the GK_PLAN
   /// that followed the frame.
   long compared = 0;
-  long agreeing = 0;          ///< Of those, the same target (1 um, 1 urad) or both none.
+  long agreeing = 0;          ///< Of those, the same paddle pose commanded (1 um, 1 urad; not the ball ids) or both none.
   std::optional<long> first_disagreement; ///< Index into decisions.
   long cycles = 0;            ///< Controller cycles run.
   long unreachable = 0;       ///< Cycles whose target was out of reach, limits or keep-out.

@@ -139,8 +139,10 @@ struct Recorder {
 
 /// A session as lcm-logger would record it: detections of a shot and arm status in, the
 /// planner node's plans out, all on one in-process LCM. Returns the log's path.
+/// `stray`: the log also holds one frame the live planner never saw, a ball seen once far
+/// from the shot (its track takes an id in the replay, so the thrown ball's ids shift by one).
 std::string recordSession(const std::string& name, int plans_to_drop = 0, bool with_worlds = false,
-                          bool worlds_first = false) {
+                          bool worlds_first = false, bool stray = false) {
   const std::string path = tempPath(name);
   Config config;
   lcm::LCM bus("memq://");
@@ -160,6 +162,19 @@ std::string recordSession(const std::string& name, int plans_to_drop = 0, bool w
     const double t = k / 200.0;
     now = t0 + t;
     rec.utime = std::llround(now * 1e6);
+    if (stray && k == 0) {
+      DetectionFrame f;
+      f.camera = "front";
+      f.frame_number = 1000;
+      f.t_exposure = now - 0.04;
+      Detection d;
+      d.color = BallColor::Green;
+      d.p_W = Vec3(1.0, -0.6, 0.021);
+      d.cov_W = Mat3::Identity() * 4e-6;
+      f.balls.push_back(d);
+      const std::vector<std::uint8_t> bytes = msg::encodeDetections(f, rec.utime);
+      writeEvent(rec.log, rec.utime, msg::kDetectionsChannel, bytes.data(), bytes.size());
+    }
     ArmStatus s;
     s.q_present = {0.3 + 0.1 * t, 1.2 - 0.2 * t, -0.5};
     const std::vector<std::uint8_t> a = msg::encodeArmStatus(s, now, rec.utime);
@@ -236,6 +251,23 @@ TEST(Replay, PairsByTheWorldStatesFrameTime) {
   EXPECT_EQ(r.logged_worlds, 54);
   EXPECT_EQ(r.compared, 54);
   EXPECT_EQ(r.agreeing, 54);
+  std::filesystem::remove(path);
+}
+
+// A stray frame in the log, which the live planner never saw, shifts every track id of the
+// replay by one; the decisions still command the same paddle poses, and are compared by
+// those, not by the ids (the ids made 73 % of a real log "differ").
+TEST(Replay, ComparesDecisionsByWhatTheyCommand) {
+  const std::string path = recordSession("stray.log", 0, true, false, true);
+  Config config;
+  LcmLogReader log(path);
+  const ReplayReport r = replayLog(config, log);
+  EXPECT_EQ(r.frames, 55);
+  EXPECT_EQ(r.compared, 54);
+  EXPECT_EQ(r.agreeing, 54);
+  int shifted = 0;
+  for (const ReplayDecision& d : r.decisions) shifted += d.has_target && d.ball_id == 2;
+  EXPECT_GT(shifted, 20) << "the stray ball should have taken id 1";
   std::filesystem::remove(path);
 }
 
