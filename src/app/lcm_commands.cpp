@@ -78,15 +78,29 @@ int visionFromSource(const VisionOptions& o, const Config& config, VisionNode& n
   return kExitOk;
 }
 
-int visionFromBag(const VisionOptions& o, const Config& config, VisionNode& node) {
-  std::optional<RosbagSource> source;
-  try {
-    source.emplace(o.bag, config.camera);
-  } catch (const std::exception& e) {
-    spdlog::error("--bag {}: {}", o.bag, e.what());
-    return kExitFailure;
-  }
-  return visionFromSource(o, config, node, *source);
+/// The configuration with the camera's intrinsics those the recording holds (its
+/// CameraInfo), which its frames were taken with: the detector must use them, not the
+/// configured ones of another unit or resolution. Says so, naming both, where they differ.
+Config withRecordedIntrinsics(const Config& config, const RosbagSource& source, const std::string& bag) {
+  Config c = config;
+  const RosbagInfo& info = source.info();
+  const auto text = [](const Intrinsics& i) {
+    return fmt::format("{}x{}, fx {:.2f}, fy {:.2f}, cx {:.2f}, cy {:.2f}", i.width, i.height, i.fx, i.fy, i.cx, i.cy);
+  };
+  const auto take = [&](bool from_bag, const Intrinsics& recorded, Intrinsics& configured, const char* key) {
+    if (!from_bag) return;
+    // A hundredth of a pixel: what a YAML written with two decimals keeps.
+    const bool differ = recorded.width != configured.width || recorded.height != configured.height ||
+                        std::abs(recorded.fx - configured.fx) > 0.01 || std::abs(recorded.fy - configured.fy) > 0.01 ||
+                        std::abs(recorded.cx - configured.cx) > 0.01 || std::abs(recorded.cy - configured.cy) > 0.01;
+    if (differ)
+      spdlog::warn("--bag {}: the recording's {} intrinsics ({}) differ from {}'s ({}); detecting with the recording's",
+                   bag, key == std::string("camera.depth") ? "depth" : "colour", text(recorded), key, text(configured));
+    configured = recorded;
+  };
+  take(info.depth_intrinsics_from_bag, info.depth_intrinsics, c.camera.depth, "camera.depth");
+  take(info.color_intrinsics_from_bag, info.color_intrinsics, c.camera.color, "camera.color");
+  return c;
 }
 
 /// The servos' serial port from --port and --baud, and the driver's options from
@@ -161,9 +175,20 @@ int runVisionProcess(const VisionOptions& o) {
     frames = openLcm(f);
     if (!frames) return kExitFailure;
   }
+  std::optional<RosbagSource> source;
+  Config detecting = *config;
+  if (!o.bag.empty()) {
+    try {
+      source.emplace(o.bag, config->camera);
+    } catch (const std::exception& e) {
+      spdlog::error("--bag {}: {}", o.bag, e.what());
+      return kExitFailure;
+    }
+    detecting = withRecordedIntrinsics(*config, *source, o.bag);
+  }
   std::optional<VisionNode> node;
   try {
-    node.emplace(*config, *bus, frames.get());
+    node.emplace(detecting, *bus, frames.get());
   } catch (const std::exception& e) {
     spdlog::error("configuration: {}", e.what());
     return kExitUsage;
@@ -172,7 +197,7 @@ int runVisionProcess(const VisionOptions& o) {
   int rc = kExitOk;
   if (!o.bag.empty()) {
     spdlog::info("vision on {}: frames from {}", config->lcm.url, o.bag);
-    rc = visionFromBag(o, *config, *node);
+    rc = visionFromSource(o, detecting, *node, *source);
   } else {
     spdlog::info("vision on {}: frames from {} on {}", config->lcm.url, msg::kFramesChannel, config->lcm.frames_url);
     const double start = epochSeconds();
@@ -281,7 +306,7 @@ int runAll(const RunOptions& o) {
   std::unique_ptr<ArmNode> arm;
   try {
     servos = std::make_unique<dxl::DynamixelServoBus>(*port, config->arm, options);
-    vision = std::make_unique<VisionNode>(*config, *bus, nullptr);
+    vision = std::make_unique<VisionNode>(withRecordedIntrinsics(*config, *source, o.bag), *bus, nullptr);
     planner = std::make_unique<PlannerNode>(*config, *bus, epochSeconds);
     arm = std::make_unique<ArmNode>(*config, *bus, *servos);
   } catch (const std::exception& e) {

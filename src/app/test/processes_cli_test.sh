@@ -23,6 +23,10 @@ if [ -f "$bag" ]; then
   check "run: the arm followed the planner, then torque off" bash -c "grep -q 'following the planner' '$tmp/run.err' && grep -q 'torque off; stopped' '$tmp/run.err'"
   "$gk" vision --bag "$bag" --lcm-url "$url" >"$tmp/vision.out" 2>"$tmp/vision.err"
   check "vision --bag: 2 frames published" grep -q "vision: 2 frames" "$tmp/vision.err"
+  # The recording's own intrinsics are the detector's; configured ones that differ are named.
+  "$gk" vision --bag "$bag" --lcm-url "$url" --set camera.depth.fx=500 >"$tmp/vision.out" 2>"$tmp/vision_fx.err"
+  check "vision --bag: other configured intrinsics are named" grep -q "the recording's depth intrinsics (640x480, fx 390.43.*differ from camera.depth's (640x480, fx 500.00.*detecting with the recording's" "$tmp/vision_fx.err"
+  check "vision --bag: the recording's intrinsics detect as before" test "$(grep -o 'vision: .*' "$tmp/vision_fx.err")" = "$(grep -o 'vision: .*' "$tmp/vision.err")"
   kill "$emu"
   wait "$emu" 2>/dev/null
   emu=
