@@ -203,7 +203,7 @@ std::vector<TrackRow> readTrack(const std::string& path, double default_z, doubl
   const auto balls = std::count_if(rows.begin(), rows.end(), [](const TrackRow& r) { return r.p.has_value(); });
   if (balls < 3) throw std::runtime_error(path + ": " + std::to_string(balls) + " samples with a ball, need at least 3");
   // The units, by what they imply. Rows 0, 1, 2, ... apart by one: a row index read as time.
-  if (!named && rows.size() >= 3 && width == 4) {
+  if (!named && rows.size() >= 3 && width == 4 && time_scale == 1.0) {
     bool counts = true;
     for (std::size_t i = 0; i < rows.size() && counts; ++i)
       counts = rows[i].t / time_scale == std::round(rows[i].t / time_scale) &&
@@ -227,8 +227,10 @@ std::vector<TrackRow> readTrack(const std::string& path, double default_z, doubl
   // Cameras and trackers give 10-1000 frames a second; balls roll at most tens of m/s.
   const double frame = median(dt);
   if (frame > 0.5)
-    throw std::runtime_error(path + fmt::format(": rows {} s apart (median), fewer than 2 a second: is t in milliseconds? "
-                                                "Say so with --time-unit ms", fmt::format("{}", frame)));
+    throw std::runtime_error(path + fmt::format(": rows {} s apart (median), fewer than 2 a second: is t in {}? "
+                                                "Say so with --time-unit {}",
+                                                fmt::format("{}", frame), frame > 500.0 ? "microseconds" : "milliseconds",
+                                                frame > 500.0 ? "us" : "ms"));
   if (frame < 1e-4)
     throw std::runtime_error(path + fmt::format(": rows {} s apart (median), over 10 000 a second: is t in microseconds "
                                                 "or milliseconds? Say so with --time-unit", fmt::format("{}", frame)));
@@ -249,13 +251,16 @@ std::vector<std::vector<TrackRow>> splitAtGaps(const std::vector<TrackRow>& rows
   return parts;
 }
 
-/// The recorded position at time t, linear between the rows with a ball; nullopt outside them.
-std::optional<Vec2> recordedAt(const std::vector<TrackRow>& balls, double t) {
+/// The recorded position at time t, linear between the rows with a ball; nullopt outside
+/// them, and between two of them more than max_gap apart (frames with no ball in between:
+/// where the ball went then is not recorded).
+std::optional<Vec2> recordedAt(const std::vector<TrackRow>& balls, double t, double max_gap) {
   if (balls.empty() || t < balls.front().t || t > balls.back().t) return std::nullopt;
   const auto it = std::lower_bound(balls.begin(), balls.end(), t, [](const TrackRow& r, double x) { return r.t < x; });
   if (it == balls.begin()) return balls.front().p->head<2>();
   const TrackRow& b = *it;
   const TrackRow& a = *(it - 1);
+  if (b.t - a.t > max_gap) return std::nullopt;
   const double f = (t - a.t) / (b.t - a.t);
   return Vec2(a.p->head<2>() + f * (b.p->head<2>() - a.p->head<2>()));
 }
@@ -357,7 +362,7 @@ int runEvalPrediction(const EvalPredictionOptions& options) {
                                               : 0.0));
         for (std::size_t h = 0; h < nh; ++h) {
           const double t = part[i].t + options.horizons[h];
-          const std::optional<Vec2> truth = recordedAt(balls, t);
+          const std::optional<Vec2> truth = recordedAt(balls, t, options.max_gap);
           if (!truth) continue;
           const std::optional<Vec2> ps = seedPredict(seed, t);
           const std::optional<Vec2> pk = kalmanPredict(kalman, t);

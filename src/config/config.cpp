@@ -863,19 +863,23 @@ void checkRelations(const Config& c) {
     // holds ticks 0 .. ticks - 1 over its range (MX-28 360 deg, AX-12A 300 deg): limits
     // beyond either end cannot be commanded (the driver refuses them when it opens the bus).
     {
+      // As the driver finds them: the ticks inside the limits, rounded inwards.
       const ServoModelData& servo = servoModelData(j.model);
-      const double deg_per_tick = radToDeg(servo.radPerTick());
-      const double a = j.direction * j.min_deg + j.zero_offset_deg;
-      const double b = j.direction * j.max_deg + j.zero_offset_deg;
-      const double top = deg_per_tick * (servo.ticks - 1);
-      constexpr double kSlack = 1e-9;  // degrees: as the driver rounds to ticks
-      if (std::min(a, b) < -kSlack || std::max(a, b) > top + kSlack)
+      const double res = servo.radPerTick();
+      const double a = (j.direction * degToRad(j.min_deg) + degToRad(j.zero_offset_deg)) / res;
+      const double b = (j.direction * degToRad(j.max_deg) + degToRad(j.zero_offset_deg)) / res;
+      constexpr double kTickSlack = 1e-9;
+      const double lo = std::ceil(std::min(a, b) - kTickSlack);
+      const double hi = std::floor(std::max(a, b) + kTickSlack);
+      const double deg_per_tick = radToDeg(res);
+      if (lo < 0.0 || hi > servo.ticks - 1 || lo > hi)
         violated({name + ".zero_offset_deg", name + ".min_deg", name + ".max_deg"},
-                 "put the servo at " + shortest(std::min(a, b)) + " .. " + shortest(std::max(a, b)) +
-                     " deg, beyond the " + std::string(servo.name) + "'s 0 .. " + shortest(std::round(top * 100.0) / 100.0) +
+                 "put the servo at " + shortest(std::round(std::min(a, b) * deg_per_tick * 100.0) / 100.0) + " .. " +
+                     shortest(std::round(std::max(a, b) * deg_per_tick * 100.0) / 100.0) + " deg, beyond the " +
+                     std::string(servo.name) + "'s 0 .. " +
+                     shortest(std::round(deg_per_tick * (servo.ticks - 1) * 100.0) / 100.0) +
                      " deg; the zero offset must leave the joint's limits inside the servo's range");
-    }
-    // The servos share one bus, where an id addresses exactly one servo.
+    }    // The servos share one bus, where an id addresses exactly one servo.
     for (std::size_t k = 0; k < i; ++k) {
       if (joints[k].second->id == j.id) {
         violated({name + ".id", std::string(joints[k].first) + ".id"},
@@ -883,12 +887,6 @@ void checkRelations(const Config& c) {
       }
     }
   }
-
-  // The watchdog must outlast a few control cycles, or a healthy loop trips it.
-  if (c.arm.bus_watchdog_ms > 0.0 && c.arm.bus_watchdog_ms * 1e-3 < 3.0 / c.arm.control_rate)
-    violated({"arm.bus_watchdog_ms", "arm.control_rate"},
-             shortest(c.arm.bus_watchdog_ms) + " ms is under three control cycles at " + shortest(c.arm.control_rate) +
-                 " Hz; a loop that misses one would trip it (0 turns it off)");
 
   // The arm parks at home with torque on until it gets there: a home outside a joint's
   // limits is never reached, and the arm would stop short of it and let go.

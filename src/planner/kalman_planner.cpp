@@ -148,7 +148,11 @@ Plan KalmanPlanner::decide(const DetectionFrame& frame, double now) {
     along.sa = u.x() * P(0, 4) + u.y() * P(1, 4);
     along.va = u.x() * P(2, 4) + u.y() * P(3, 4);
     along.aa = P(4, 4);
-    threats_.push_back(Threat{b.id, path, b.p_first, along});
+    // Its chance of scoring, from the filter's position and velocity covariance: a ball
+    // heading near a post is worth less to the schedule than one heading in.
+    const double on_target =
+        goalMouthProbability(path.p0, path.v0, P.topLeftCorner<4, 4>(), config_.intercept.goal_half_width);
+    threats_.push_back(Threat{b.id, path, b.p_first, along, on_target});
   }
   if (threats_.empty()) {
     // A ball lost while the paddle waits for it (hidden behind the arm, as the camera

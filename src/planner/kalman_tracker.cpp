@@ -89,6 +89,7 @@ void KalmanTracker::update(const DetectionFrame& frame, double now) {
     }
     b.odds = std::min(b.odds + tracker_.odds_hit, tracker_.odds_max);
     ++b.hits;
+    if (!b.told_moving && b.filter && moving(b)) b.told_moving = true;
   }
   for (std::size_t i = 0; i < balls_.size(); ++i)
     if (!ball_matched[i]) balls_[i].odds -= tracker_.odds_miss;

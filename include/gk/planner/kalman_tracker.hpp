@@ -31,6 +31,10 @@ struct FilteredBall {
   double noise_scale = 1.0;
   int noise_samples = 0;            ///< Second differences that noise_scale has learnt from.
   double decel_prior = 0.0;         ///< m/s^2: the deceleration prior its filter started from.
+  /// Its velocity has been told from rest (filter.moving_chi2) at some update: it stays a
+  /// moving ball for the rest of its track, so that a ball whose velocity covariance grows
+  /// (hidden behind the arm, coasting) does not flicker in and out of the threats.
+  bool told_moving = false;
 };
 
 class KalmanTracker {
@@ -55,10 +59,12 @@ public:
 
   const std::vector<FilteredBall>& balls() const { return balls_; }
   bool confirmed(const FilteredBall& b) const { return b.filter.has_value() && b.odds >= tracker_.odds_confirm; }
-  /// Its velocity is told from rest (filter.moving_chi2): only a moving ball has a path to
-  /// the goal line. A ball without a filter (seen once) is not moving.
+  /// Its velocity is, or once was, told from rest (filter.moving_chi2; FilteredBall::
+  /// told_moving): only a moving ball has a path to the goal line. A ball without a filter
+  /// (seen once) is not moving.
   bool moving(const FilteredBall& b) const {
-    return b.filter.has_value() && (filter_.moving_chi2 <= 0.0 || b.filter->speedChi2() >= filter_.moving_chi2);
+    return b.filter.has_value() &&
+           (b.told_moving || filter_.moving_chi2 <= 0.0 || b.filter->speedChi2() >= filter_.moving_chi2);
   }
   /// The confirmed ball the evidence supports best: the latest seen, then the higher odds,
   /// then the smaller position covariance; not the one with most hits, which after a hit

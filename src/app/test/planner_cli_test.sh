@@ -122,6 +122,15 @@ awk -F, 'NR == 1 { print "t,x,y,sigma"; next } NR % 7 == 0 { print $1 ",,,"; nex
 "$gk" eval-prediction --track "$tmp/noball.csv" --json "$tmp/noball.json" >"$tmp/out" 2>"$tmp/err"
 check "frames with no ball are read" grep -q "frames with no ball" "$tmp/out"
 check "frames with no ball are counted" grep -q '"no_ball_frames": 8' "$tmp/noball.json"
+# A second of frames with no ball: where the ball was then is not drawn as a line across it.
+awk 'BEGIN { print "t,x,y"; for (k = 0; k < 120; k++) { t = k / 60; s = 0.5 * t; if (k >= 40 && k < 100) printf "%.5f,,\n", t; else printf "%.5f,%.5f,%.5f\n", t, 2.0 - s, 0.1 } }' >"$tmp/blind.csv"
+"$gk" eval-prediction --track "$tmp/blind.csv" --horizons 0.1 --json "$tmp/blind.json" >"$tmp/out" 2>"$tmp/err"
+if command -v python3 >/dev/null; then
+  check "no truth across a second without the ball" python3 -c '
+import json, sys
+h = json.load(open(sys.argv[1]))["horizons"][0]
+assert h["seed_own_scored"] < 60, h' "$tmp/blind.json"
+fi
 printf 't,x,y\n0,1,0\n0.1,,0\n0.2,0.8,0\n' >"$tmp/half.csv"
 "$gk" eval-prediction --track "$tmp/half.csv" >"$tmp/out" 2>"$tmp/err"
 check "a half-empty row is refused" grep -q "half.csv:3: x and y must both be given" "$tmp/err"

@@ -765,7 +765,6 @@ TEST(Config, RunTimeRefusalsAreLoadErrors) {
       {{"arm.shoulder.zero_offset_deg=60"}, {"arm.shoulder.zero_offset_deg: put the servo at -50 .. 170 deg", "MX-28"}},
       {{"arm.wrist.zero_offset_deg=151"}, {"arm.wrist.zero_offset_deg", "1 .. 300.7 deg", "AX-12A's 0 .. 299.71 deg"}},
       {{"arm.elbow.direction=-1", "arm.elbow.zero_offset_deg=350"}, {"arm.elbow.zero_offset_deg", "200 .. 500 deg"}},
-      {{"arm.control_rate=50", "arm.bus_watchdog_ms=40"}, {"arm.bus_watchdog_ms: 40 ms is under three control cycles"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set.front());
@@ -776,6 +775,8 @@ TEST(Config, RunTimeRefusalsAreLoadErrors) {
   // A reversed joint whose limits still fit, and the AX-12A's last tick, are fine.
   EXPECT_NO_THROW(loadConfig("", {"arm.elbow.direction=-1"}));
   EXPECT_NO_THROW(loadConfig("", {"arm.wrist.min_deg=-150", "arm.wrist.max_deg=149.7", "arm.wrist.zero_offset_deg=150"}));
+  // Within a tick of the end the driver rounds the limit inwards, as here.
+  EXPECT_NO_THROW(loadConfig("", {"arm.wrist.max_deg=149.9", "arm.wrist.zero_offset_deg=150"}));
 }
 
 // A range-dependent subpixel needs a camera subpixel to grow from: 0 would make NaN noise.

@@ -56,6 +56,8 @@ void PtyEmulator::run() {
   const auto due = [this](const ReplyChunk& c) {
     return c.start + static_cast<double>(c.bytes.size()) * bus_.byteTime();
   };
+  double line_free = 0.0;  // seconds: when the client's bytes read so far finished arriving
+  double woke = now();
   while (!stop_) {
     // Sleep until bytes come, the next reply is due, or 5 ms pass (to keep the
     // servos moving and to notice stop()).
@@ -67,6 +69,11 @@ void PtyEmulator::run() {
     const int r = ::ppoll(&p, 1, &ts, nullptr);
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = now();
+    // This thread itself came back late (the machine was busy): whatever the client sent
+    // meanwhile was waiting here, so the servos' watchdogs must not count the wait as silence.
+    if (t - woke > 0.020)
+      for (EmulatedServo& s : bus_.servos()) s.heard(t);
+    woke = t;
     if (!external_motion_) bus_.advanceTo(t);
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = ::read(master_, buf.data(), buf.size());
@@ -75,7 +82,8 @@ void PtyEmulator::run() {
         if (const std::optional<int> baud = detail::ttyBaud(master_); baud && *baud > 0) bus_.setBaud(*baud);
         // The client's bytes reach the pty at once; on a wire the last of them would finish
         // arriving their byte times later, and the servos act on it only then.
-        const double t_end = t + static_cast<double>(n) * bus_.byteTime();
+        const double t_end = std::max(t, line_free) + static_cast<double>(n) * bus_.byteTime();
+        line_free = t_end;
         for (ReplyChunk& c : bus_.receive(std::span(buf.data(), static_cast<std::size_t>(n)), t_end)) {
           out.push_back(std::move(c));
         }

@@ -55,6 +55,14 @@ DynamixelServoBus::DynamixelServoBus(Transport& link, const ArmConfig& arm, Dyna
     }
     j.lo_tick = static_cast<std::int32_t>(lo);
     j.hi_tick = static_cast<std::int32_t>(hi);
+    // A 2.0 servo's watchdog must outlast a few control cycles, or a healthy loop trips it
+    // (only here is the protocol known: the 1.0 servos have no watchdog to mind).
+    if (j.model->protocol == Protocol::V2 && bus_watchdog_ > 0.0 && bus_watchdog_ < 3.0 / arm.control_rate) {
+      throw std::invalid_argument(std::string("DynamixelServoBus: arm.bus_watchdog_ms ") +
+                                  std::to_string(std::lround(1e3 * bus_watchdog_)) + " is under three control cycles at " +
+                                  std::to_string(arm.control_rate) + " Hz (arm.control_rate): a loop that misses one "
+                                  "would trip it; raise it or set 0 to leave the watchdog off");
+    }
   }
   for (std::size_t a = 0; a < 3; ++a) {
     for (std::size_t b = a + 1; b < 3; ++b) {
@@ -209,13 +217,29 @@ BusResult DynamixelServoBus::connect() {
   return armWatchdog();
 }
 
+bool DynamixelServoBus::watched(int i) {
+  const ModelInfo& m = *joint(i).model;
+  if (m.protocol != Protocol::V2 || !m.find("bus_watchdog")) return false;
+  // MX(2.0) firmware before 38 has no Bus Watchdog (e-manual): nothing to arm there.
+  std::int64_t firmware = 0;
+  const Reply r = clientOf(i).readItem(static_cast<std::uint8_t>(joint(i).config.id), m.item("firmware_version"), firmware);
+  return r.ok() && firmware >= 38;
+}
+
+void DynamixelServoBus::disarmWatchdog() {
+  for (int i = 0; i < 3; ++i) {
+    if (!watchdog_[static_cast<std::size_t>(i)]) continue;
+    (void)clientOf(i).writeItem(static_cast<std::uint8_t>(joint(i).config.id), joint(i).model->item("bus_watchdog"), 0);
+  }
+}
+
 BusResult DynamixelServoBus::armWatchdog() {
   if (!(bus_watchdog_ > 0.0)) return {};
   const auto steps = static_cast<std::int64_t>(std::clamp(std::ceil(bus_watchdog_ / 0.020 - 1e-9), 1.0, 127.0));
   for (int i = 0; i < 3; ++i) {
-    const ModelInfo& m = *joint(i).model;
-    const ControlItem* dog = m.find("bus_watchdog");
-    if (m.protocol != Protocol::V2 || !dog) continue;
+    watchdog_[static_cast<std::size_t>(i)] = watched(i);
+    if (!watchdog_[static_cast<std::size_t>(i)]) continue;
+    const ControlItem* dog = joint(i).model->find("bus_watchdog");
     const auto id = static_cast<std::uint8_t>(joint(i).config.id);
     Reply r = clientOf(i).writeItem(id, *dog, 0);
     if (r.ok()) r = clientOf(i).writeItem(id, *dog, steps);
@@ -227,6 +251,9 @@ BusResult DynamixelServoBus::armWatchdog() {
 
 BusResult DynamixelServoBus::setTorque(bool on) {
   BusResult first;
+  // Switching off is an orderly stop: the watchdog is disarmed first (it lives in RAM until a
+  // power cycle), so that the next tool on this bus, pausing between packets, is not refused.
+  if (!on) disarmWatchdog();
   for (int i = 0; i < 3; ++i) {
     const Reply r = clientOf(i).writeItem(static_cast<std::uint8_t>(joint(i).config.id),
                                           joint(i).model->item("torque_enable"), on ? 1 : 0);
@@ -316,8 +343,8 @@ BusResult DynamixelServoBus::readPositions(JointAngles& q_present) {
   if (first.ok() && bus_watchdog_ > 0.0 && ++reads_since_check_ >= std::max(1, options_.watchdog_check_cycles)) {
     reads_since_check_ = 0;
     for (int i = 0; i < 3; ++i) {
+      if (!watchdog_[static_cast<std::size_t>(i)]) continue;
       const ControlItem* dog = joint(i).model->find("bus_watchdog");
-      if (joint(i).model->protocol != Protocol::V2 || !dog) continue;
       std::int64_t v = 0;
       const Reply r = clientOf(i).readItem(static_cast<std::uint8_t>(joint(i).config.id), *dog, v);
       if (!r.ok()) return fail(i, r, "reading bus_watchdog");
@@ -326,8 +353,8 @@ BusResult DynamixelServoBus::readPositions(JointAngles& q_present) {
         const BusResult re = armWatchdog();
         if (!re.ok()) return re;
         return {BusStatus::ServoError,
-                who(i) + ": its bus watchdog tripped (no packet for over " + std::to_string(bus_watchdog_) +
-                    " s: the control loop stalled) and stopped it; re-armed"};
+                who(i) + ": its bus watchdog tripped (no packet for over " +
+                    std::to_string(std::lround(1e3 * bus_watchdog_)) + " ms: the control loop stalled) and stopped it; re-armed"};
       }
     }
   }

@@ -163,6 +163,39 @@ TEST(InterceptPlanner, SchedulesForTheMostSaves) {
   EXPECT_EQ(x->ball_id, 2);
 }
 
+// The kalman planner weighs each ball by its own chance of scoring (goalMouthProbability
+// from its filter): of two balls it cannot both meet, it goes for the later one heading in,
+// not for the sooner one heading for the post (a chance of one half).
+TEST(KalmanPlanner, GoesForTheBallLikelierToScore) {
+  KalmanPlanner planner(blockConfig(), ArmConfig{}, reach());
+  // Both seen from the first frame; the one heading in arrives 50 ms later.
+  const Threat post = shot(1, 1.0, -0.5, -0.175, 1.5);
+  const Threat middle = shot(2, 1.1, 0.5, 0.12, 1.5);
+  constexpr double kDt = 1.0 / 60.0;
+  Plan plan;
+  for (int k = 0; k < 12; ++k) {
+    const double t = k * kDt;
+    std::vector<Detection> ds;
+    for (const Threat* th : {&post, &middle}) {
+      if (t < th->path.t0) continue;
+      Detection d;
+      d.color = BallColor::Green;
+      d.p_W = Vec3(th->path.position(t).x(), th->path.position(t).y(), 0.021);
+      d.cov_W = Mat3::Identity() * 1e-6;
+      ds.push_back(d);
+    }
+    plan = planner.update(test::frame(t, ds), t + 0.04);
+  }
+  ASSERT_EQ(planner.threats().size(), 2u);
+  const auto& th = planner.threats();
+  const Threat& a = th[0].path.p0.y() < 0.0 ? th[0] : th[1];
+  const Threat& b = th[0].path.p0.y() < 0.0 ? th[1] : th[0];
+  EXPECT_NEAR(a.on_target, 0.5, 0.2);
+  EXPECT_GT(b.on_target, 0.99);
+  ASSERT_TRUE(plan.target);
+  EXPECT_EQ(plan.target->ball_id, b.id) << "by count it would go for the sooner ball (InterceptPlanner.SchedulesForTheMostSaves)";
+}
+
 // The chance of a path crossing the mouth, against a Monte Carlo of the same Gaussian
 // position and velocity (fixed seed, 20000 draws): within 0.015 for paths heading in, at a
 // post and wide; a path moving away scores 0 and one known exactly 1 or 0.

@@ -84,6 +84,10 @@ private:
   std::string who(int joint) const;
   BusResult fail(int joint, const Reply& r, const std::string& doing);
   BusResult configure(int joint);
+  /// The joint's servo speaks 2.0 with a Bus Watchdog (firmware 38 and later).
+  bool watched(int joint);
+  /// Bus Watchdog 0 on every armed joint; failures ignored (it is part of letting go).
+  void disarmWatchdog();
   Client& clientOf(int joint) { return client(joints_[static_cast<std::size_t>(joint)].model->protocol); }
   const Joint& joint(int i) const { return joints_[static_cast<std::size_t>(i)]; }
 
@@ -94,6 +98,7 @@ private:
   std::vector<Group> groups_;
   std::vector<std::uint8_t> ids_;   ///< Scratch for one SYNC_WRITE, kept to spare the cycle allocations.
   int reads_since_check_ = 0;
+  std::array<bool, 3> watchdog_{};  ///< The joint's servo has a Bus Watchdog, armed by armWatchdog().
   double bus_watchdog_ = 0.0;  ///< Seconds (arm.bus_watchdog_ms); 0: off.
   std::vector<std::uint8_t> data_;
 };

@@ -123,6 +123,14 @@ TEST(DynamixelServoBus, ArmsTheBusWatchdogAndRecoversFromATrip) {
   EXPECT_NEAR(bus.truePositions()[0], 0.5, 0.01);
   EXPECT_NEAR(bus.truePositions()[1], 0.3, 0.01);
   EXPECT_EQ(errors, 1);
+  // An orderly torque off disarms it: it lives in RAM until a power cycle.
+  EXPECT_TRUE(bus.driver().setTorque(false).ok());
+  EXPECT_EQ(bus.servo(0).value("bus_watchdog"), 0);
+  // A watchdog under three control cycles is refused where the protocol is known.
+  ArmConfig slow = arm;
+  slow.control_rate = 20.0;  // 50 ms cycles: 100 ms is two of them
+  EXPECT_THROW(EmulatedArmBus(slow, o), std::invalid_argument);
+  EXPECT_NO_THROW(EmulatedArmBus(slow, EmulatedArmBusOptions{}));  // 1.0: no watchdog to mind
 }
 
 // The last word's bytes (torqueOffPackets) switch torque off on every servo, on 1.0 and on a
