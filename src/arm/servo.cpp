@@ -97,15 +97,21 @@ void ServoMotion::dragOutput() {
   out_ = std::clamp(out_, q_ - half, q_ + half);
 }
 
+std::pair<double, double> limitTicks(const ServoModelData& model, const JointConfig& joint) {
+  const double res = model.radPerTick();
+  const double s_a = servoAngle(joint, degToRad(joint.min_deg)) / res;
+  const double s_b = servoAngle(joint, degToRad(joint.max_deg)) / res;
+  return {std::ceil(std::min(s_a, s_b) - kTickSlack), std::floor(std::max(s_a, s_b) + kTickSlack)};
+}
+
 double ServoMotion::quantise(double q) const {
   // The goal register holds whole ticks, and the angle limit registers keep it
   // inside the joint's range, so the goal is the nearest tick that is not beyond
   // a limit (the limits themselves rarely fall on a tick).
   const double res = model_.radPerTick();
-  const double s_a = servoAngle(joint_, degToRad(joint_.min_deg)) / res;
-  const double s_b = servoAngle(joint_, degToRad(joint_.max_deg)) / res;
-  double lo = std::max(0.0, std::ceil(std::min(s_a, s_b) - kTickSlack));
-  double hi = std::min(static_cast<double>(model_.ticks - 1), std::floor(std::max(s_a, s_b) + kTickSlack));
+  const auto [lo_limit, hi_limit] = limitTicks(model_, joint_);
+  double lo = std::max(0.0, lo_limit);
+  double hi = std::min(static_cast<double>(model_.ticks - 1), hi_limit);
   if (lo > hi) lo = hi = nearestTick(model_, joint_, q);  // no tick between the limits
   const double tick = std::clamp(nearestTick(model_, joint_, q), lo, hi);
   return jointAngle(joint_, tick * res);

@@ -863,23 +863,19 @@ void checkRelations(const Config& c) {
     // holds ticks 0 .. ticks - 1 over its range (MX-28 360 deg, AX-12A 300 deg): limits
     // beyond either end cannot be commanded (the driver refuses them when it opens the bus).
     {
-      // As the driver finds them: the ticks inside the limits, rounded inwards.
+      // As the driver finds them (gk::limitTicks): the ticks inside the limits, rounded inwards.
       const ServoModelData& servo = servoModelData(j.model);
-      const double res = servo.radPerTick();
-      const double a = (j.direction * degToRad(j.min_deg) + degToRad(j.zero_offset_deg)) / res;
-      const double b = (j.direction * degToRad(j.max_deg) + degToRad(j.zero_offset_deg)) / res;
-      constexpr double kTickSlack = 1e-9;
-      const double lo = std::ceil(std::min(a, b) - kTickSlack);
-      const double hi = std::floor(std::max(a, b) + kTickSlack);
-      const double deg_per_tick = radToDeg(res);
+      const auto [lo, hi] = limitTicks(servo, j);
+      const double deg_per_tick = radToDeg(servo.radPerTick());
+      const auto deg = [&](double ticks) { return shortest(std::round(ticks * deg_per_tick * 100.0) / 100.0); };
+      const double a = (j.direction * degToRad(j.min_deg) + degToRad(j.zero_offset_deg)) / servo.radPerTick();
+      const double b = (j.direction * degToRad(j.max_deg) + degToRad(j.zero_offset_deg)) / servo.radPerTick();
       if (lo < 0.0 || hi > servo.ticks - 1 || lo > hi)
         violated({name + ".zero_offset_deg", name + ".min_deg", name + ".max_deg"},
-                 "put the servo at " + shortest(std::round(std::min(a, b) * deg_per_tick * 100.0) / 100.0) + " .. " +
-                     shortest(std::round(std::max(a, b) * deg_per_tick * 100.0) / 100.0) + " deg, beyond the " +
-                     std::string(servo.name) + "'s 0 .. " +
-                     shortest(std::round(deg_per_tick * (servo.ticks - 1) * 100.0) / 100.0) +
+                 "put the servo at " + deg(std::min(a, b)) + " .. " + deg(std::max(a, b)) + " deg, beyond the " +
+                     std::string(servo.name) + "'s 0 .. " + deg(servo.ticks - 1) +
                      " deg; the zero offset must leave the joint's limits inside the servo's range");
-    }    // The servos share one bus, where an id addresses exactly one servo.
+    }   // The servos share one bus, where an id addresses exactly one servo.
     for (std::size_t k = 0; k < i; ++k) {
       if (joints[k].second->id == j.id) {
         violated({name + ".id", std::string(joints[k].first) + ".id"},

@@ -89,7 +89,8 @@ void KalmanTracker::update(const DetectionFrame& frame, double now) {
     }
     b.odds = std::min(b.odds + tracker_.odds_hit, tracker_.odds_max);
     ++b.hits;
-    if (!b.told_moving && b.filter && moving(b)) b.told_moving = true;
+    if (!b.told_moving && b.filter)
+      b.told_moving = filter_.moving_chi2 <= 0.0 || b.filter->speedChi2() >= filter_.moving_chi2;
   }
   for (std::size_t i = 0; i < balls_.size(); ++i)
     if (!ball_matched[i]) balls_[i].odds -= tracker_.odds_miss;

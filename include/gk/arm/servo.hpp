@@ -5,6 +5,7 @@
 #include <deque>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "gk/arm/config.hpp"
 #include "gk/arm/kinematics.hpp"
@@ -24,6 +25,12 @@ struct ServoModelData {
 };
 
 const ServoModelData& servoModelData(ServoModelId id);
+
+/// The position ticks a joint's limits span: direction * q + zero_offset_deg over
+/// min_deg .. max_deg, in ticks, rounded inwards (a limit within 1e-9 tick of a tick keeps
+/// it), as the servo's angle limit registers must hold them. Not clamped to the servo's
+/// 0 .. ticks - 1; first > second when no tick lies between the limits.
+std::pair<double, double> limitTicks(const ServoModelData& model, const JointConfig& joint);
 
 /// How a real servo differs from its datasheet (the simulator's model error, sim.model_error).
 struct ServoPlantError {

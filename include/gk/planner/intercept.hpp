@@ -110,8 +110,8 @@ public:
 
   /// The intercept to go for now: over the orders of the threats (up to four, soonest
   /// first), the one that saves the most, the sum of Threat::on_target over the balls it
-  /// meets in time, each from where the last left the arm; ties to the earlier first contact. With none in time, the least late point of
-  /// the first ball to arrive. The ball it went for last time is judged without the time
+  /// meets in time, each from where the last left the arm; ties to the earlier first
+  /// contact. With none in time, the least late point of the first ball to arrive. The ball it went for last time is judged without the time
   /// margin (the arm already on its way is faster than from rest), and keeps its point while
   /// that is still in time and no other is hold_time sooner. `w_now` (rad/s), the joints'
   /// present velocities, times a joint that must reverse. nullopt with no threats or

@@ -62,10 +62,7 @@ public:
   /// Its velocity is, or once was, told from rest (filter.moving_chi2; FilteredBall::
   /// told_moving): only a moving ball has a path to the goal line. A ball without a filter
   /// (seen once) is not moving.
-  bool moving(const FilteredBall& b) const {
-    return b.filter.has_value() &&
-           (b.told_moving || filter_.moving_chi2 <= 0.0 || b.filter->speedChi2() >= filter_.moving_chi2);
-  }
+  bool moving(const FilteredBall& b) const { return b.filter.has_value() && b.told_moving; }
   /// The confirmed ball the evidence supports best: the latest seen, then the higher odds,
   /// then the smaller position covariance; not the one with most hits, which after a hit
   /// or a bounce is the stale track. nullptr if none is confirmed.

@@ -82,7 +82,8 @@ EmulatedServo::EmulatedServo(ModelKind model, std::uint8_t id, const JointConfig
     : model_(&modelInfo(model)),
       joint_(joint),
       motion_(servoModelData(model_->servo), joint),
-      mem_(model_->table_size, 0) {
+      mem_(model_->table_size, 0),
+      watchdog_(model_->find("bus_watchdog")) {
   loadDefaults(false, false);
   put(item("id"), id);
   reset(std::clamp(0.0, degToRad(joint_.min_deg), degToRad(joint_.max_deg)));
@@ -203,9 +204,8 @@ void EmulatedServo::commandGoal(double t) { motion_.command(t, jointAngleOfTicks
 void EmulatedServo::heard(double t) { heard_ = std::max(heard_, t); }
 
 void EmulatedServo::watch(double t) {
-  const ControlItem* dog = model_->find("bus_watchdog");
-  if (!dog) return;
-  const std::int64_t period = get(*dog);
+  if (!watchdog_) return;
+  const std::int64_t period = get(*watchdog_);
   if (period < 1 || get(item("torque_enable")) == 0) return;
   if (t - heard_ <= static_cast<double>(period) * 0.020) return;
   // It stops: the goal becomes where it is (Profile Velocity and Acceleration act as 0,
@@ -213,7 +213,7 @@ void EmulatedServo::watch(double t) {
   refresh(t);
   put(item("goal_position"), presentTicks());
   commandGoal(t);
-  put(*dog, -1);
+  put(*watchdog_, -1);
 }
 
 std::uint8_t EmulatedServo::unknownInstruction() const { return withHardware(errorByte(protocol(), Bad::Instruction)); }
@@ -254,7 +254,7 @@ std::uint8_t EmulatedServo::doWrite(std::uint16_t address, std::span<const std::
   }
   const bool torque_on = get(item("torque_enable")) != 0;
   // A tripped Bus Watchdog makes the goal values read-only until it is written 0.
-  if (const ControlItem* dog = model_->find("bus_watchdog"); dog && get(*dog) == -1) {
+  if (watchdog_ && get(*watchdog_) == -1) {
     for (const ControlItem* c : touched) {
       const std::string_view n = c->name;
       if (n == "goal_position" || n == "goal_velocity" || n == "goal_pwm" || n == "goal_current")

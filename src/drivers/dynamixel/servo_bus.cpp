@@ -10,9 +10,6 @@
 namespace gk::dxl {
 namespace {
 
-/// A limit that lands on a tick (within this many ticks) keeps that tick; as servo.cpp.
-constexpr double kTickSlack = 1e-9;
-
 double servoAngle(const JointConfig& j, double q) {
   return static_cast<double>(j.direction) * q + degToRad(j.zero_offset_deg);
 }
@@ -42,11 +39,7 @@ DynamixelServoBus::DynamixelServoBus(Transport& link, const ArmConfig& arm, Dyna
       throw std::invalid_argument(std::string("DynamixelServoBus: ") + j.name + " direction is not +1 or -1");
     }
     // The ticks inside the joint limits, as gk::ServoMotion::quantise finds them.
-    const double res = j.model->data().radPerTick();
-    const double s_a = servoAngle(j.config, degToRad(j.config.min_deg)) / res;
-    const double s_b = servoAngle(j.config, degToRad(j.config.max_deg)) / res;
-    const double lo = std::ceil(std::min(s_a, s_b) - kTickSlack);
-    const double hi = std::floor(std::max(s_a, s_b) + kTickSlack);
+    const auto [lo, hi] = limitTicks(j.model->data(), j.config);
     if (lo < 0.0 || hi > static_cast<double>(j.model->ticks() - 1) || lo > hi) {
       throw std::invalid_argument(std::string("DynamixelServoBus: ") + j.name + " limits " +
                                   std::to_string(j.config.min_deg) + " .. " + std::to_string(j.config.max_deg) +

@@ -116,6 +116,7 @@ private:
   int reply_fault_count_ = 0;
   bool hw_[3] = {false, false, false};
   double heard_ = 0.0;  ///< Seconds, bus clock: the last instruction packet it heard.
+  const ControlItem* watchdog_ = nullptr;  ///< Its Bus Watchdog (98); null on models without one.
 };
 
 /// A status packet going out: its bytes leave back to back from `start` (seconds, bus clock).
